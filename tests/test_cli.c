@@ -336,6 +336,18 @@ static void test_long_body_names(void)
     CHECK_INT(run(args), 2);
     CHECK_INT(lines(err_buf), 1);
     CHECK_STR_CONTAINS(err_buf, "output.points: two history columns named \"deflection_m@x=12.5\"");
+    /* the same points without --out: nothing writes histories, so none are
+     * recorded (issue 17: their cost is paid only when they are written),
+     * and the clash of their column names does not arise */
+    snprintf(args, sizeof args,
+             "run --set 'vehicle=%s' --set 'output.points=[12.5,12.5000001]' --json", LONG_BODIES);
+    CHECK_INT(run(args), 0);
+    /* nor with --out and output.histories false */
+    snprintf(args, sizeof args,
+             "run --set 'vehicle=%s' --set 'output.points=[12.5,12.5000001]' "
+             "--set output.histories=false --out %s/dup",
+             LONG_BODIES, scratch);
+    CHECK_INT(run(args), 0);
 }
 
 /* No raw control character in a message: each is shown as an escape. */

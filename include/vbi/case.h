@@ -38,7 +38,12 @@ typedef struct vbi_analysis_params {
     double daf_point;      /* m; NaN = mid-point of the first span          */
     int n_points;
     double points[VBI_MAX_POINTS]; /* m, extra output points              */
-    int histories;         /* keep time histories for output                */
+    /* Record time histories into vbi_results.history. vbi_doc_to_case
+     * sets it from output.histories (default true), the key that lets
+     * `vbi run --out` write them; the command clears it when nothing will
+     * write them. Recording costs about as much as the rest of a modal
+     * step (the arrays' first touch): clear it when r->history goes unread. */
+    int histories;
     /* Fatigue, computed whenever bridge.section is given: rainflow of the
      * DAF-point bottom-fibre stress against the EN 1993-1-9 curve of this
      * detail category (Pa; default 71 MPa) and partial factor. */

@@ -43,7 +43,9 @@ void vbi_run_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_results *r)
 
 /* Run `doc` and return its document; with `histories`, the time histories
  * are kept (as analysis.histories = true does) and returned in *history
- * (NULL otherwise), which the caller releases with vbi_history_destroy. */
+ * (NULL otherwise), which the caller releases with vbi_history_destroy.
+ * Without `histories` none are recorded, whatever output.histories says
+ * (the document does not hold them). */
 vbi_status vbi_run_document(const vbi_doc *doc, int histories, char **json,
                             vbi_history **history, vbi_error *err);
 

@@ -145,8 +145,10 @@ int cmd_run(const cli_opts *o)
         vbi_doc_destroy(doc);
         return rc;
     }
-    if (o->plot) /* the figures are drawn from histories.csv */
-        c.analysis.histories = 1;
+    /* Histories only where something writes them: --out (unless
+     * output.histories is false) and --plot, whose figures are drawn from
+     * histories.csv. Filling them costs more than the rest of a modal step. */
+    c.analysis.histories = o->plot || (o->out && c.analysis.histories);
     vbi_results r;
     vbi_status st = vbi_run(&c, NULL, NULL, &r, &err);
     if (st) {

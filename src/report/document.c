@@ -55,8 +55,8 @@ vbi_status vbi_run_document(const vbi_doc *doc, int histories, char **json,
     vbi_status st = vbi_doc_to_case(doc, &c, err);
     if (st)
         return st;
-    if (histories)
-        c.analysis.histories = 1;
+    /* kept only when the caller takes them (the document has none) */
+    c.analysis.histories = histories != 0;
     vbi_results r;
     st = vbi_run(&c, NULL, NULL, &r, err);
     vbi_case_free(&c);

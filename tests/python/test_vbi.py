@@ -150,6 +150,8 @@ class Histories(unittest.TestCase):
         with self.assertRaises(vbi.InputError) as cm:
             vbi.run(SEED, set=s, histories=True)
         self.assertIn("output.points: two history columns named", str(cm.exception))
+        # without histories=True none are recorded, so no clash arises
+        self.assertNotIn("histories", vbi.run(SEED, set=s))
 
 
 class Exceptions(unittest.TestCase):
