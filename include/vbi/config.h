@@ -70,11 +70,12 @@ int vbi_config_key_paths(char (*paths)[VBI_PATH_SIZE], int max);
 /* Vehicle templates. A vehicle (`vehicle`, `vehicles[i]`, or --set
  * vehicle=NAME) given as a bare name -- no '/', ".json" optional -- that
  * is no file beside the configuration is looked up among the templates:
- * in PREFIX/share/vbi/vehicles (compiled in as VBI_DATADIR), then relative
- * to the running program in ../share/vbi/vehicles (an install moved or made
- * under another PREFIX) and ../configs/vehicles, and for a program in the
- * build directory it was built in (VBI_BUILDDIR) the source tree's
- * configs/vehicles. */
+ * relative to the running program in ../share/vbi/vehicles (an install
+ * moved or made under another PREFIX) and ../configs/vehicles, for a
+ * program in the build directory it was built in (VBI_BUILDDIR) the source
+ * tree's configs/vehicles, and last PREFIX/share/vbi/vehicles (compiled in
+ * as VBI_DATADIR): a program's own templates come before another
+ * install's. */
 #define VBI_TEMPLATE_DIR_SIZE 512
 /* The template directories that exist, in search order, as absolute paths;
  * writes up to `max` (dirs may be NULL to count) and returns how many. */

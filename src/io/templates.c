@@ -47,9 +47,11 @@ int vbi_template_dirs(char (*dirs)[VBI_TEMPLATE_DIR_SIZE], int max)
 {
     int n = 0;
     char buf[PATH_MAX + 64];
-    add_dir(dirs, max, &n, VBI_DATADIR "/vehicles");
-    /* Relative to the running program: an install under another PREFIX
-     * (bin/../share/vbi) and the build tree (build/vbi -> configs/). */
+    /* First relative to the running program: an install under another
+     * PREFIX (bin/../share/vbi) and the build tree (build/vbi -> configs/),
+     * so that a program finds its own templates before those of another
+     * install (a build-tree vbi sees the source tree's edits); then the
+     * compiled-in PREFIX/share/vbi. */
     char exe[PATH_MAX];
     const ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (len > 0) {
@@ -70,6 +72,7 @@ int vbi_template_dirs(char (*dirs)[VBI_TEMPLATE_DIR_SIZE], int max)
 #endif
         }
     }
+    add_dir(dirs, max, &n, VBI_DATADIR "/vehicles");
     return n;
 }
 

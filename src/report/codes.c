@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/alloc.h"
 #include "report/report_internal.h"
 #include "vbi/report.h"
 
@@ -39,8 +40,8 @@ static vbi_status more_realizations(const vbi_doc *doc, int n, int threads, doub
     if (st)
         return st;
     const long nj = n - 1;
-    vbi_job *jobs = malloc(sizeof *jobs * (size_t)nj);
-    double *res = malloc(sizeof *res * (size_t)nj * 2);
+    vbi_job *jobs = vbi_malloc((size_t)nj, sizeof *jobs);
+    double *res = vbi_malloc((size_t)nj * 2, sizeof *res);
     if (!jobs || !res) {
         st = vbi_error_set(err, VBI_ENOMEM, "out of memory for the realisations");
     } else {
@@ -57,8 +58,8 @@ static vbi_status more_realizations(const vbi_doc *doc, int n, int threads, doub
             mom[j + 1] = res[2 * j + 1];
         }
     }
-    free(jobs);
-    free(res);
+    vbi_free(jobs);
+    vbi_free(res);
     vbi_case_free(&base);
     return st;
 }
@@ -68,7 +69,7 @@ static vbi_status more_realizations(const vbi_doc *doc, int n, int threads, doub
 static vbi_status summarise(vbi_codes_report *out, int n, const double *defl,
                             const double *mom, vbi_error *err)
 {
-    double *x = malloc(sizeof *x * (size_t)n * 3);
+    double *x = vbi_malloc((size_t)n * 3, sizeof *x);
     if (!x)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the realisations");
     double *d = x + n, *m = x + 2 * n;
@@ -88,7 +89,7 @@ static vbi_status summarise(vbi_codes_report *out, int n, const double *defl,
         st = vbi_summary_compute(d, nd, &sd, err);
     if (!st)
         st = vbi_summary_compute(m, nm, &sm, err);
-    free(x);
+    vbi_free(x);
     if (st)
         return st;
     out->daf = out->statistics.p95;
@@ -111,7 +112,7 @@ vbi_status vbi_codes_report_make_n(const vbi_doc *doc, int realizations, int thr
     vbi_case *c = &out->c;
     c->analysis.histories = 0;
     out->realizations = realizations;
-    double *defl = malloc(sizeof *defl * (size_t)realizations * 2);
+    double *defl = vbi_malloc((size_t)realizations * 2, sizeof *defl);
     if (!defl) {
         vbi_codes_report_free(out);
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the realisations");
@@ -131,7 +132,7 @@ vbi_status vbi_codes_report_make_n(const vbi_doc *doc, int realizations, int thr
     }
     if (!st)
         st = summarise(out, realizations, defl, mom, err);
-    free(defl);
+    vbi_free(defl);
     if (st) {
         vbi_doc_qualify_error(doc, err);
         vbi_codes_report_free(out);

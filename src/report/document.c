@@ -25,7 +25,7 @@ vbi_status report_end(report_buffer *b, vbi_jw *w, char **json, vbi_error *err)
     if (fclose(b->f) != 0 && st == VBI_OK)
         st = vbi_error_set(err, VBI_ENOMEM, "out of memory (a document in memory)");
     if (st) {
-        free(b->text);
+        vbi_free(b->text);
         *json = NULL;
         return st == VBI_EIO ? vbi_error_set(err, VBI_ENOMEM, "out of memory (a document in "
                                                               "memory)")
@@ -35,7 +35,7 @@ vbi_status report_end(report_buffer *b, vbi_jw *w, char **json, vbi_error *err)
     return VBI_OK;
 }
 
-void vbi_document_free(char *json) { free(json); }
+void vbi_document_free(char *json) { vbi_free(json); }
 
 void vbi_run_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_results *r)
 {
@@ -72,7 +72,7 @@ vbi_status vbi_run_document(const vbi_doc *doc, int histories, char **json,
         st = report_end(&b, &w, json, err);
     }
     if (st == VBI_OK && histories && history) {
-        *history = malloc(sizeof **history);
+        *history = vbi_malloc(1, sizeof **history);
         if (!*history) {
             vbi_document_free(*json);
             *json = NULL;
@@ -101,5 +101,5 @@ void vbi_history_destroy(vbi_history *h)
         return;
     vbi_free(h->names);
     vbi_free(h->data);
-    free(h);
+    vbi_free(h);
 }

@@ -2,6 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/alloc.h"
 #include "report/report_internal.h"
 #include "vbi/report.h"
 
@@ -28,8 +29,8 @@ void vbi_modes_report_free(vbi_modes_report *r)
     if (!r)
         return;
     vbi_model_destroy(r->model);
-    free(r->frequency_hz);
-    free(r->closed_form_hz);
+    vbi_free(r->frequency_hz);
+    vbi_free(r->closed_form_hz);
     vbi_case_free(&r->c);
     memset(r, 0, sizeof *r);
 }
@@ -59,7 +60,7 @@ vbi_status vbi_modes_report_make(const vbi_doc *doc, int count, const char *coun
     const vbi_bridge *b = vbi_model_bridge(out->model);
     const vbi_modes *m = vbi_model_modes(out->model);
     const int n = count < m->count ? count : m->count;
-    out->frequency_hz = malloc(sizeof(double) * 4 * (size_t)n);
+    out->frequency_hz = vbi_malloc(4 * (size_t)n, sizeof(double));
     if (!out->frequency_hz) {
         st = vbi_error_set(err, VBI_ENOMEM, "out of memory");
         goto fail;
@@ -76,7 +77,7 @@ vbi_status vbi_modes_report_make(const vbi_doc *doc, int count, const char *coun
     }
     const vbi_bridge_params *p = &out->c.bridge;
     if (closed_form_case(p)) {
-        out->closed_form_hz = malloc(sizeof(double) * (size_t)n);
+        out->closed_form_hz = vbi_malloc((size_t)n, sizeof(double));
         if (!out->closed_form_hz) {
             st = vbi_error_set(err, VBI_ENOMEM, "out of memory");
             goto fail;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/alloc.h"
 #include "report/report_internal.h"
 #include "vbi/report.h"
 
@@ -22,8 +23,8 @@ void vbi_road_report_free(vbi_road_report *r)
 {
     if (!r)
         return;
-    free(r->freq);
-    free(r->psd);
+    vbi_free(r->freq);
+    vbi_free(r->psd);
     vbi_road_destroy(r->road);
     vbi_road_destroy(r->road_stats);
     vbi_case_free(&r->c);
@@ -58,8 +59,8 @@ static vbi_status road_spectrum(vbi_road_report *r, const double *zs, size_t ns,
     r->n_low = 3.0 / ((double)seg * r->dx);
     if (ns < 4 * 8)
         return VBI_OK;
-    r->freq = malloc(sizeof(double) * (seg / 2 + 1));
-    r->psd = malloc(sizeof(double) * (seg / 2 + 1));
+    r->freq = vbi_malloc((size_t)(seg / 2 + 1), sizeof(double));
+    r->psd = vbi_malloc((size_t)(seg / 2 + 1), sizeof(double));
     if (!r->freq || !r->psd)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory");
     vbi_status st = vbi_road_psd_estimate(zs, ns, r->dx, seg, r->freq, r->psd, &r->n_psd, err);
@@ -185,12 +186,12 @@ void vbi_road_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_road_repor
         vbi_jw_object(w, "psd");
         vbi_jw_numbers(w, "n_cycles_per_m", r->freq + 1, m);
         vbi_jw_numbers(w, "estimate_m3", r->psd + 1, m);
-        double *target = malloc(sizeof(double) * (size_t)m);
+        double *target = vbi_malloc((size_t)m, sizeof(double));
         if (target) {
             for (size_t i = 1; i < r->n_psd; i++)
                 target[i - 1] = vbi_road_report_target(r, i);
             vbi_jw_numbers(w, "iso_target_m3", target, m);
-            free(target);
+            vbi_free(target);
         } else {
             w->error = 1; /* reported by vbi_jw_finish as a failed write */
         }

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/alloc.h"
 #include "report/report_internal.h"
 #include "vbi/report.h"
 
@@ -31,7 +32,7 @@ void vbi_scan_report_free(vbi_scan_report *r)
 {
     if (!r)
         return;
-    free(r->speeds);
+    vbi_free(r->speeds);
     vbi_scan_result_free(&r->scan);
     memset(r, 0, sizeof *r);
 }
@@ -55,7 +56,7 @@ vbi_status vbi_scan_report_run(const vbi_doc *doc, double from, double to, doubl
 {
     const int threads = opts ? opts->threads : 0;
     memset(out, 0, sizeof *out);
-    out->speeds = malloc(sizeof(double) * 2 * VBI_SCAN_MAX_SPEEDS);
+    out->speeds = vbi_malloc(2 * (size_t)VBI_SCAN_MAX_SPEEDS, sizeof(double));
     if (!out->speeds)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory");
     out->speeds_kmh = out->speeds + VBI_SCAN_MAX_SPEEDS;
@@ -107,7 +108,7 @@ vbi_status vbi_scan_report_run(const vbi_doc *doc, double from, double to, doubl
     }
     if (st) {
         vbi_doc_qualify_error(doc, err);
-        free(out->speeds);
+        vbi_free(out->speeds);
         memset(out, 0, sizeof *out);
     }
     return st;
@@ -177,7 +178,7 @@ static void write_peaks(vbi_jw *w, const vbi_scan_report *r)
 void vbi_scan_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_scan_report *r)
 {
     /* one curve at a time through a scratch row (the report is read-only) */
-    double *tmp = malloc(sizeof(double) * (size_t)(r->n > 0 ? r->n : 1));
+    double *tmp = vbi_malloc((size_t)(r->n > 0 ? r->n : 1), sizeof(double));
     if (!tmp) {
         w->error = 1; /* reported by vbi_jw_finish as a failed write */
         return;
@@ -194,7 +195,7 @@ void vbi_scan_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_scan_repor
         write_curves(w, r, 2, tmp);
         vbi_jw_end(w);
     }
-    free(tmp);
+    vbi_free(tmp);
     vbi_jw_object(w, "primary");
     vbi_jw_string(w, "output", r->scan.output_names[r->scan.primary]);
     vbi_jw_number(w, "x", r->scan.primary_x);
