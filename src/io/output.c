@@ -209,6 +209,10 @@ vbi_status vbi_outfile_open(vbi_outfile *o, const char *dir, const char *name, v
 vbi_status vbi_outfile_commit(vbi_outfile *o, vbi_error *err)
 {
     int bad = ferror(o->f) != 0;
+    /* the data on disk before the name: after a power cut the final name
+     * holds the whole file or the previous one, never an empty file */
+    bad |= fflush(o->f) != 0;
+    bad |= fsync(fileno(o->f)) != 0;
     bad |= fclose(o->f) != 0;
     o->f = NULL;
     if (bad) {
