@@ -11,7 +11,8 @@
 #include "vbi/config.h"
 #include "vbi/solve.h"
 
-/* vbi parallelises over cases; BLAS runs single-threaded as in the CLI. */
+/* vbi parallelises over cases; BLAS runs single-threaded as in the CLI
+ * (vbi_blas_single_thread, vbi/solve.h). */
 void openblas_set_num_threads(int num_threads);
 
 static inline double bench_now(void)

@@ -9,7 +9,7 @@
 
 int main(void)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread();
     const int nel[] = {20, 50, 100, 200, 400, 800};
     const int n = 6, reps = 5;
     double lx[6], ly[6];

@@ -25,7 +25,7 @@ static double run_time(vbi_case *c, const vbi_model *m, double *integration, lon
 
 int main(void)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread();
     const int nel[] = {40, 100, 400, 1600};
     const int reps = 3;
     printf("seed case (class B, 80 km/h, dt 1 ms, 100 m run-up, 2 s free vibration); modal "

@@ -49,7 +49,7 @@ static double study_time(vbi_doc *d, const vbi_job *jobs, long nj, int threads, 
 
 int main(void)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread();
     const char *sets[] = {"output.histories=false", NULL};
     vbi_doc *d = bench_doc(sets);
     double v[121];

@@ -14,9 +14,13 @@
  * and dense solves through LAPACKE/OpenBLAS, where BLAS threads cost more
  * than they gain and, beside OpenMP workers, oversubscribe the cores. A
  * program that links vbi should therefore run OpenBLAS single-threaded:
- * call openblas_set_num_threads(1) (declared by OpenBLAS's cblas.h) once
- * before the first run, or set OPENBLAS_NUM_THREADS=1 in the environment.
- * The vbi command does the former.
+ * call vbi_blas_single_thread() once, before the first run and after any
+ * openblas_set_num_threads of its own, or set OPENBLAS_NUM_THREADS=1 in the
+ * environment before the program starts. openblas_set_num_threads(1) alone
+ * is not enough: OpenBLAS starts its thread pool when it loads, and an idle
+ * worker polls (sched_yield) for about 0.1 s before it sleeps, taking a core
+ * from the caller's threads; the call then even rebuilds the pool. The vbi
+ * command calls vbi_blas_single_thread first thing.
  */
 #ifndef VBI_SOLVE_H
 #define VBI_SOLVE_H
@@ -34,6 +38,11 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* OpenBLAS on one thread, its worker threads stopped (see Threads above;
+ * nothing to stop in a serial OpenBLAS). Not thread-safe: call it before
+ * starting threads. */
+void vbi_blas_single_thread(void);
 
 /* The bridge FE model with its modes and Rayleigh constants: built once per
  * bridge and shared, read-only, by every run on it (also across threads). */

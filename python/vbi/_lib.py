@@ -56,8 +56,8 @@ ERROR_MSG_SIZE = 512  # VBI_ERROR_MSG_SIZE of include/vbi/error.h
 
 ffi = cffi.FFI()
 ffi.cdef(CDEF)
-# OpenBLAS, a dependency of libvbi, found through the library's handle.
-ffi.cdef("void openblas_set_num_threads(int num_threads);")
+# OpenBLAS on one thread with its idle workers stopped (include/vbi/solve.h).
+ffi.cdef("void vbi_blas_single_thread(void);")
 
 
 def _candidates():
@@ -93,7 +93,4 @@ lib, path = _open()
 
 # As the command line does: vbi parallelises over cases, never inside BLAS,
 # so that the numbers are the command's and two threads do not oversubscribe.
-try:
-    lib.openblas_set_num_threads(1)
-except AttributeError:  # a BLAS other than OpenBLAS
-    pass
+lib.vbi_blas_single_thread()

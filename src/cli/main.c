@@ -12,7 +12,6 @@
 
 /* OpenBLAS would start its own threads for the small per-step solves; vbi
  * parallelises over cases instead (OpenMP), so BLAS runs single-threaded. */
-void openblas_set_num_threads(int num_threads);
 
 static const struct {
     const char *name;
@@ -393,7 +392,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, int (**run)(const cli_opts *))
 #ifndef VBI_CLI_NO_MAIN
 int main(int argc, char **argv)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread(); /* before any thread starts */
     if (argc < 2) {
         print_usage(stderr);
         return 2;

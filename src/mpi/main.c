@@ -12,7 +12,6 @@
 #include "mpi/mpi_scheduler.h"
 
 /* As in vbi: parallel over jobs, so BLAS single-threaded. */
-void openblas_set_num_threads(int num_threads);
 
 static void usage(FILE *f)
 {
@@ -62,7 +61,7 @@ static int run_command(vbi_mpi *m, int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread(); /* before any thread starts */
     int provided = MPI_THREAD_SINGLE;
     if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
         fprintf(stderr, "vbi-mpi: error: MPI_Init_thread failed\n");
