@@ -54,6 +54,27 @@ typedef struct vbi_analysis_params {
     double joint_distance;
 } vbi_analysis_params;
 
+/* How the configuration gave the values the reader derives others from, so
+ * that a study can vary one of them on the validated case and derive the
+ * rest again as the reader does (vbi_case_apply in vbi/config.h), without
+ * reading the document again. Filled by the reader (known = 1); all zero
+ * (a case built by hand): every value as it stands in the case. */
+typedef struct vbi_case_given {
+    int known;
+    int E_given, I_given;               /* bridge.EI = E x I per span       */
+    double E_span[VBI_MAX_SPANS];       /* Pa, when E_given                 */
+    double I_span[VBI_MAX_SPANS];       /* m^4, when I_given                */
+    int daf_point_default;              /* daf_point = mid-point of span 0  */
+    int has_speed;                      /* analysis.speed(_kmh) given       */
+    double speed;                       /* m/s, the analysis speed          */
+    double approach_length;             /* m, road.approach_length          */
+    unsigned char speed_from_analysis[VBI_MAX_VEHICLES];
+    unsigned char start_from_approach[VBI_MAX_VEHICLES];
+    char road_class;                    /* road.class: 0 absent, 'S' "smooth", 'A'..'H' */
+    int has_gd;                         /* road.Gd_n0 given: gd_n0 below    */
+    double gd_n0;                       /* m^3                              */
+} vbi_case_given;
+
 /* One complete case: everything vbi_run needs. Plain values except the road
  * file arrays, which vbi_case_free releases.
  *
@@ -74,6 +95,7 @@ typedef struct vbi_case {
     char road_class;                   /* 'A'..'H', or 0 for smooth/explicit Gd_n0  */
     int road_gd_random;                /* Gd(n0) drawn within the class from the seed */
     vbi_analysis_params analysis;
+    vbi_case_given given; /* for studies; ignored by vbi_run */
 } vbi_case;
 
 /* Release what the case owns (not the struct itself). NULL allowed. */

@@ -99,15 +99,54 @@ vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err
 
 /* The case source of a study on `doc` (vbi/study.h): *base is the whole
  * document validated once (the caller frees it with vbi_case_free; it must
- * outlive the source), and each job's case is the document with the job's
- * values set, validated as --set would (without the study and Sobol blocks
- * again). Safe to use from several threads at once. */
+ * outlive the source and not change while it is used), and each job's case
+ * is a copy of *base with the job's values applied by vbi_case_apply: the
+ * document is not read again. `doc` must outlive the source too: it names
+ * the files of keys in messages. Safe to use from several threads at once
+ * (nothing shared is written). */
 vbi_status vbi_doc_case_source(const vbi_doc *doc, vbi_case *base, vbi_case_source *src,
                                vbi_error *err);
 
-/* The case of one job of a study on `doc` (as the case source builds it). */
+/* The case source of a study on a validated case alone (no document):
+ * each job's case is a copy of *base (which must outlive the source and not
+ * change while it is used) with the job's values applied (vbi_case_apply;
+ * messages name "the case" for keys not set). Re-entrant. */
+void vbi_case_source_on_case(const vbi_case *base, vbi_case_source *src);
+
+/* The case of one job of a study on `doc` (as the case source builds it):
+ * c is filled (the caller frees it with vbi_case_free). */
 vbi_status vbi_doc_job_case(const vbi_doc *doc, const vbi_job *job, vbi_case *c,
                             vbi_error *err);
+
+/* Apply values by key path, as --set would set them in the document, to a
+ * validated case c (one vbi_doc_to_case filled, or one built by hand: see
+ * vbi_case_given in vbi/case.h): each value is checked against the range the
+ * reader checks that key against, then what the reader derives from the
+ * keys is derived again -- a vehicle's speed from speed or speed_kmh (one
+ * replaces the other), the analysis speed for the vehicles without their
+ * own, EI from E and I (E or I replaces EI, EI replaces both), Gd(n0) from
+ * road.class or road.Gd_n0 (and the draw within the class), the vehicles'
+ * start from road.approach_length, the DAF point from the first span, and
+ * the road file's slack -- and the checks that involve several keys made
+ * again (the DAF point and output points on the bridge, segments within one
+ * span and not overlapping, the band increasing). The keys are the numeric
+ * and enumerated ones of vbi help config: bridge.spans.N, EI, E, I and
+ * mass_per_length (or .N), damping.ratio(.N), damping.modes.N,
+ * supports.N(.type, .k_vertical, .k_rotation), section.*, segments.N.*;
+ * vehicle.* / vehicles.N.*: bodies.N.{mass, pitch_inertia, x},
+ * axles.N.{x, mass, load, tyre_k, tyre_c, suspension.k, suspension.c},
+ * links.N.{x, k, c}, axle_load_kN, start, speed, speed_kmh, direction;
+ * road.{class, Gd_n0, waviness, band.N, seed, moving_average, spacing,
+ * approach_length, features.N.{x, height, length}}; analysis.{speed_kmh,
+ * speed, dt, solver, modes, contact, free_vibration, daf_point};
+ * output.points.N; fatigue.{detail_category, gamma_Mf};
+ * codes.joint_distance -- existing array elements only. Messages are the
+ * reader's: "--set: PATH: must be ... (got V)" for a value, and for a check
+ * of several keys the file of the key named (doc, which may be NULL: "the
+ * case"), or "--set" when the values set it. VBI_ECONFIG; c is then
+ * partly changed. Re-entrant: c is the only thing written. */
+vbi_status vbi_case_apply(vbi_case *c, const vbi_job_value *values, int n_values,
+                          const vbi_doc *doc, vbi_error *err);
 
 /* A 64-bit fingerprint of the document's content (and of `extra`, e.g. the
  * options of a command), so that a resumed study can check it continues the

@@ -98,12 +98,13 @@ typedef struct vbi_job {
 /* A job with no values, realisation -1, road -1, speed NaN. */
 void vbi_job_init(vbi_job *job);
 
-/* How a job becomes its case: make(ctx, job, c, err) fills *c (the caller
+/* How a job becomes its case: make(src, job, c, err) fills *c (the caller
  * frees it with vbi_case_free) with the job's values applied, validated;
- * base is the validated base case. make must be safe to call from several
- * threads at once. */
+ * base is the validated base case, ctx the maker's own. make must be safe
+ * to call from several threads at once. */
 typedef struct vbi_case_source {
-    vbi_status (*make)(const void *ctx, const vbi_job *job, vbi_case *c, vbi_error *err);
+    vbi_status (*make)(const struct vbi_case_source *src, const vbi_job *job, vbi_case *c,
+                       vbi_error *err);
     const void *ctx;
     const vbi_case *base;
 } vbi_case_source;

@@ -7,6 +7,7 @@
 
 #include "common/alloc.h"
 #include "io/doc_internal.h"
+#include "io/schema.h"
 #include "vbi/road.h"
 
 #define INF HUGE_VAL
@@ -141,10 +142,37 @@ static vbi_status read_description(rd *r, const cJSON *obj)
     return VBI_OK;
 }
 
-/* A number or an array of one number per span. */
-static vbi_status per_span(rd *r, const cJSON *obj, const char *key, int n_spans, double lo,
-                           double hi, const char *expect, double *out, int *present)
+/* A number against its field's range (src/io/schema.h), as rd_number and
+ * rd_integer check it. */
+static vbi_status rd_field(rd *r, const cJSON *obj, const char *key, int required,
+                           io_field_id id, double *out, int *present)
 {
+    const io_field *f = &io_fields[id];
+    if (!f->integer)
+        return rd_number(r, obj, key, required, f->lo, f->hi, f->flags, f->expect, out,
+                         present);
+    long v = 0;
+    int has = 0;
+    R(rd_integer(r, obj, key, required, (long)f->lo, (long)f->hi, f->expect, &v, &has));
+    if (has)
+        *out = (double)v;
+    if (present)
+        *present = has;
+    return VBI_OK;
+}
+
+static vbi_status rd_field_item(rd *r, const cJSON *item, io_field_id id, double *out)
+{
+    const io_field *f = &io_fields[id];
+    return rd_number_item(r, item, f->lo, f->hi, f->flags, f->expect, out);
+}
+
+/* A number or an array of one number per span. */
+static vbi_status per_span(rd *r, const cJSON *obj, const char *key, int n_spans,
+                           io_field_id id, double *out, int *present)
+{
+    const double lo = io_fields[id].lo, hi = io_fields[id].hi;
+    const char *expect = io_fields[id].expect;
     const cJSON *it = cJSON_GetObjectItemCaseSensitive(obj, key);
     *present = it != NULL;
     if (!it)
@@ -198,10 +226,8 @@ static vbi_status read_support(rd *r, const cJSON *it, vbi_support *s)
             return rd_fail(r, it, "a spring support needs an object with k_vertical (N/m) "
                                   "and/or k_rotation (N m/rad)");
         int p1, p2;
-        R(rd_number(r, it, "k_vertical", RD_OPTIONAL, 0, 1e15, 0,
-                    "a stiffness from 0 to 1e15 N/m", &s->k_vertical, &p1));
-        R(rd_number(r, it, "k_rotation", RD_OPTIONAL, 0, 1e15, 0,
-                    "a stiffness from 0 to 1e15 N m/rad", &s->k_rotation, &p2));
+        R(rd_field(r, it, "k_vertical", RD_OPTIONAL, F_K_VERTICAL, &s->k_vertical, &p1));
+        R(rd_field(r, it, "k_rotation", RD_OPTIONAL, F_K_ROTATION, &s->k_rotation, &p2));
         if (!p1 && !p2)
             return rd_fail(r, NULL, "a spring support needs k_vertical (N/m) and/or k_rotation "
                                     "(N m/rad)");
@@ -225,16 +251,16 @@ static vbi_status read_spans(rd *r, const cJSON *b, vbi_bridge_params *p)
     int i = 0;
     for (const cJSON *e = spans->child; e; e = e->next, i++) {
         const size_t l2 = rd_push_index(r, i);
-        R(rd_number_item(r, e, 0, 1e5, RD_GT, "a positive span length in m (at most 100 km)",
+        R(rd_field_item(r, e, F_SPAN,
                          &p->span_length[i]));
         rd_pop(r, l2);
     }
     p->n_spans = i;
     rd_pop(r, len);
 
-    long nel = 40;
-    R(rd_integer(r, b, "elements_per_span", RD_OPTIONAL, 1, VBI_MAX_ELEMENTS_PER_SPAN,
-                 "an integer number of elements from 1 to 4000", &nel, NULL));
+    double nel_read = 40;
+    R(rd_field(r, b, "elements_per_span", RD_OPTIONAL, F_ELEMENTS, &nel_read, NULL));
+    const long nel = (long)nel_read;
     if (nel * p->n_spans > VBI_MAX_ELEMENTS) {
         len = rd_push(r, "elements_per_span");
         return rd_fail(r, cJSON_GetObjectItemCaseSensitive(b, "elements_per_span"),
@@ -246,20 +272,17 @@ static vbi_status read_spans(rd *r, const cJSON *b, vbi_bridge_params *p)
 }
 
 /* bridge.EI (or E and I) and bridge.mass_per_length */
-static vbi_status read_stiffness(rd *r, const cJSON *b, vbi_bridge_params *p)
+static vbi_status read_stiffness(rd *r, const cJSON *b, vbi_bridge_params *p,
+                                 vbi_case_given *g)
 {
     size_t len;
     int i;
     int has_EI, has_E, has_I, has_m;
-    double E[VBI_MAX_SPANS], I[VBI_MAX_SPANS];
-    /* Ranges wide enough for any bridge (and laboratory beams), narrow
-     * enough that frequencies and deflections stay finite numbers. */
-    R(per_span(r, b, "EI", p->n_spans, 1, 1e15,
-               "a bending stiffness from 1 to 1e15 N m^2", p->EI, &has_EI));
-    R(per_span(r, b, "E", p->n_spans, 1e3, 1e13, "a Young's modulus from 1e3 to 1e13 Pa", E,
-               &has_E));
-    R(per_span(r, b, "I", p->n_spans, 1e-12, 1e4, "a second moment of area from 1e-12 to 1e4 m^4",
-               I, &has_I));
+    /* E and I are kept (g) so that a study varying one derives EI again */
+    double *E = g->E_span, *I = g->I_span;
+    R(per_span(r, b, "EI", p->n_spans, F_EI, p->EI, &has_EI));
+    R(per_span(r, b, "E", p->n_spans, F_E, E, &has_E));
+    R(per_span(r, b, "I", p->n_spans, F_I, I, &has_I));
     if (has_EI && (has_E || has_I)) {
         len = rd_push(r, "EI");
         return rd_fail(r, NULL, "give either EI or E and I, not both");
@@ -271,9 +294,10 @@ static vbi_status read_stiffness(rd *r, const cJSON *b, vbi_bridge_params *p)
         }
         for (i = 0; i < p->n_spans; i++)
             p->EI[i] = E[i] * I[i];
+        g->E_given = g->I_given = 1;
     }
-    R(per_span(r, b, "mass_per_length", p->n_spans, 1e-3, 1e7,
-               "a mass per length from 0.001 to 1e7 kg/m", p->mass_per_length, &has_m));
+    R(per_span(r, b, "mass_per_length", p->n_spans, F_MASS_PER_LENGTH, p->mass_per_length,
+               &has_m));
     if (!has_m) {
         rd_push(r, "mass_per_length");
         return rd_fail(r, NULL, "missing: must be a positive mass per length in kg/m");
@@ -297,12 +321,11 @@ static vbi_status read_damping(rd *r, const cJSON *d, vbi_bridge_params *p)
             return rd_fail(r, ratio, "must be a ratio or an array of two (one per mode)");
         for (i = 0; i < 2; i++) {
             const size_t l3 = rd_push_index(r, i);
-            R(rd_number_item(r, cJSON_GetArrayItem(ratio, i), 0, 1, RD_LT,
-                             "a damping ratio in [0, 1)", &p->damping_ratio[i]));
+            R(rd_field_item(r, cJSON_GetArrayItem(ratio, i), F_DAMPING_RATIO, &p->damping_ratio[i]));
             rd_pop(r, l3);
         }
     } else {
-        R(rd_number_item(r, ratio, 0, 1, RD_LT, "a damping ratio in [0, 1)",
+        R(rd_field_item(r, ratio, F_DAMPING_RATIO,
                          &p->damping_ratio[0]));
         p->damping_ratio[1] = p->damping_ratio[0];
     }
@@ -352,12 +375,9 @@ static vbi_status read_supports_section(rd *r, const cJSON *b, vbi_bridge_params
     if (sec) {
         len = rd_push(r, "section");
         R(rd_object(r, sec, section_keys));
-        R(rd_number(r, sec, "I", RD_REQUIRED, 0, INF, RD_GT,
-                    "a positive second moment of area in m^4", &p->section_I, NULL));
-        R(rd_number(r, sec, "z_top", RD_REQUIRED, 0, 100, RD_GT,
-                    "the top fibre's height above the neutral axis, > 0 m", &p->z_top, NULL));
-        R(rd_number(r, sec, "z_bottom", RD_REQUIRED, -100, 0, RD_LT,
-                    "the bottom fibre's height, below the neutral axis, < 0 m", &p->z_bottom,
+        R(rd_field(r, sec, "I", RD_REQUIRED, F_SECTION_I, &p->section_I, NULL));
+        R(rd_field(r, sec, "z_top", RD_REQUIRED, F_Z_TOP, &p->z_top, NULL));
+        R(rd_field(r, sec, "z_bottom", RD_REQUIRED, F_Z_BOTTOM, &p->z_bottom,
                     NULL));
         p->has_section = 1;
         rd_pop(r, len);
@@ -388,7 +408,7 @@ static vbi_status read_segment(rd *r, const cJSON *e, vbi_bridge_params *p, int 
     vbi_segment *g = &p->segments[k];
     const size_t l2 = rd_push_index(r, k);
     R(rd_object(r, e, segment_keys));
-    R(rd_number(r, e, "from", RD_REQUIRED, 0, 1e7, 0, "a position in m from the left abutment",
+    R(rd_field(r, e, "from", RD_REQUIRED, F_SEG_FROM,
                 &g->from, NULL));
     double x0 = 0, x1 = 0;
     const int j = span_of(p, g->from, &x0, &x1);
@@ -404,9 +424,9 @@ static vbi_status read_segment(rd *r, const cJSON *e, vbi_bridge_params *p, int 
                        x0, x1);
     }
     g->EI_factor = g->mass_factor = 1;
-    R(rd_number(r, e, "EI_factor", RD_OPTIONAL, 0, 1e6, RD_GT, "a positive factor",
+    R(rd_field(r, e, "EI_factor", RD_OPTIONAL, F_SEG_FACTOR,
                 &g->EI_factor, NULL));
-    R(rd_number(r, e, "mass_factor", RD_OPTIONAL, 0, 1e6, RD_GT, "a positive factor",
+    R(rd_field(r, e, "mass_factor", RD_OPTIONAL, F_SEG_FACTOR,
                 &g->mass_factor, NULL));
     for (int i = 0; i < k; i++)
         if (fmax(g->from, p->segments[i].from) < fmin(g->to, p->segments[i].to))
@@ -435,14 +455,14 @@ static vbi_status read_segments(rd *r, const cJSON *b, vbi_bridge_params *p)
     return VBI_OK;
 }
 
-static vbi_status read_bridge(rd *r, const cJSON *b, vbi_bridge_params *p)
+static vbi_status read_bridge(rd *r, const cJSON *b, vbi_bridge_params *p, vbi_case_given *g)
 {
     memset(p, 0, sizeof *p);
     R(rd_object(r, b, bridge_keys));
     R(read_description(r, b));
     R(read_spans(r, b, p));
 
-    R(read_stiffness(r, b, p));
+    R(read_stiffness(r, b, p, g));
 
     p->damping_ratio[0] = p->damping_ratio[1] = 0.02;
     p->damping_modes[0] = 1;
@@ -476,10 +496,8 @@ static vbi_status read_speed(rd *r, const cJSON *obj, double *speed, int *presen
 {
     int p1, p2;
     double v1 = 0, v2 = 0;
-    R(rd_number(r, obj, "speed", RD_OPTIONAL, 0, 1000, RD_GT,
-                "a positive speed in m/s (at most 1000)", &v1, &p1));
-    R(rd_number(r, obj, "speed_kmh", RD_OPTIONAL, 0, 3600, RD_GT,
-                "a positive speed in km/h (at most 3600)", &v2, &p2));
+    R(rd_field(r, obj, "speed", RD_OPTIONAL, F_SPEED, &v1, &p1));
+    R(rd_field(r, obj, "speed_kmh", RD_OPTIONAL, F_SPEED_KMH, &v2, &p2));
     if (p1 && p2) {
         const size_t len = rd_push(r, "speed");
         (void)len;
@@ -515,14 +533,11 @@ static vbi_status read_body(rd *r, const cJSON *b, vbi_vehicle_params *v, int i)
             return rd_fail(r, cJSON_GetObjectItemCaseSensitive(b, "name"),
                            "another body has this name");
         }
-    R(rd_number(r, b, "mass", RD_REQUIRED, 0, 1e7, RD_GT,
-                "a positive mass in kg (at most 1e7)", &bp->mass, NULL));
-    R(rd_number(r, b, "pitch_inertia", RD_OPTIONAL, 0, 1e10, RD_GT,
-                "a positive pitch inertia in kg m^2", &bp->pitch_inertia,
+    R(rd_field(r, b, "mass", RD_REQUIRED, F_BODY_MASS, &bp->mass, NULL));
+    R(rd_field(r, b, "pitch_inertia", RD_OPTIONAL, F_PITCH, &bp->pitch_inertia,
                 &bp->has_pitch));
     int has_x;
-    R(rd_number(r, b, "x", RD_OPTIONAL, -1e3, 1e3, 0,
-                "the centre of mass in m, rearward of the front axle", &bp->x, &has_x));
+    R(rd_field(r, b, "x", RD_OPTIONAL, F_BODY_X, &bp->x, &has_x));
     if (bp->has_pitch && !has_x) {
         rd_push(r, "x");
         return rd_fail(r, NULL,
@@ -548,9 +563,9 @@ static vbi_status read_suspension(rd *r, const cJSON *su, const vbi_vehicle_para
         return rd_fail(r, ref, "no such body (bodies are named in vehicle bodies)");
     rd_pop(r, l3 + 0);
     rd_push(r, "suspension");
-    R(rd_number(r, su, "k", RD_REQUIRED, 0, 1e12, 0, "a stiffness >= 0 in N/m",
+    R(rd_field(r, su, "k", RD_REQUIRED, F_SPRING_K,
                 &ap->susp_k, NULL));
-    R(rd_number(r, su, "c", RD_OPTIONAL, 0, 1e9, 0, "a damping >= 0 in N s/m",
+    R(rd_field(r, su, "c", RD_OPTIONAL, F_DAMPER_C,
                 &ap->susp_c, NULL));
     rd_pop(r, l3);
     return VBI_OK;
@@ -563,17 +578,14 @@ static vbi_status read_axle(rd *r, const cJSON *a, vbi_vehicle_params *v, int i)
     const size_t l2 = rd_push_index(r, i);
     R(rd_object(r, a, axle_keys));
     ap->body = -1;
-    R(rd_number(r, a, "x", RD_REQUIRED, 0, 1e3, 0,
-                "a position >= 0 m, rearward of the front axle", &ap->x, NULL));
+    R(rd_field(r, a, "x", RD_REQUIRED, F_AXLE_X, &ap->x, NULL));
     int has_mass, has_load, has_k;
-    R(rd_number(r, a, "load", RD_OPTIONAL, 0, 1e8, RD_GT, "a positive force in N",
+    R(rd_field(r, a, "load", RD_OPTIONAL, F_AXLE_LOAD,
                 &ap->load, &has_load));
-    R(rd_number(r, a, "mass", RD_OPTIONAL, 0, 1e6, RD_GT, "a positive mass in kg",
+    R(rd_field(r, a, "mass", RD_OPTIONAL, F_AXLE_MASS,
                 &ap->mass, &has_mass));
-    R(rd_number(r, a, "tyre_k", RD_OPTIONAL, 0, 1e12, RD_GT,
-                "a positive tyre stiffness in N/m", &ap->tyre_k, &has_k));
-    R(rd_number(r, a, "tyre_c", RD_OPTIONAL, 0, 1e9, 0,
-                "a tyre damping >= 0 in N s/m", &ap->tyre_c, NULL));
+    R(rd_field(r, a, "tyre_k", RD_OPTIONAL, F_TYRE_K, &ap->tyre_k, &has_k));
+    R(rd_field(r, a, "tyre_c", RD_OPTIONAL, F_TYRE_C, &ap->tyre_c, NULL));
     const cJSON *su = cJSON_GetObjectItemCaseSensitive(a, "suspension");
     if (has_load) {
         if (has_mass || has_k || su) {
@@ -618,11 +630,10 @@ static vbi_status read_link(rd *r, const cJSON *l, vbi_vehicle_params *v, int i)
     if (lp->body[0] == lp->body[1])
         return rd_fail(r, bs, "a link joins two different bodies");
     rd_pop(r, l3);
-    R(rd_number(r, l, "x", RD_REQUIRED, -1e3, 1e3, 0,
-                "a position in m, rearward of the front axle", &lp->x, NULL));
-    R(rd_number(r, l, "k", RD_REQUIRED, 0, 1e12, 0, "a stiffness >= 0 in N/m", &lp->k,
+    R(rd_field(r, l, "x", RD_REQUIRED, F_LINK_X, &lp->x, NULL));
+    R(rd_field(r, l, "k", RD_REQUIRED, F_SPRING_K, &lp->k,
                 NULL));
-    R(rd_number(r, l, "c", RD_OPTIONAL, 0, 1e9, 0, "a damping >= 0 in N s/m", &lp->c,
+    R(rd_field(r, l, "c", RD_OPTIONAL, F_DAMPER_C, &lp->c,
                 NULL));
     rd_pop(r, l2);
     return VBI_OK;
@@ -635,14 +646,12 @@ static vbi_status read_vehicle_motion(rd *r, const cJSON *o, vbi_vehicle_params 
     double kn = 0;
     int has_kn = 0;
     if (!cJSON_IsNull(cJSON_GetObjectItemCaseSensitive(o, "axle_load_kN")))
-        R(rd_number(r, o, "axle_load_kN", RD_OPTIONAL, 0, 1e5, RD_GT,
-                    "a positive axle load in kN", &kn, &has_kn));
+        R(rd_field(r, o, "axle_load_kN", RD_OPTIONAL, F_AXLE_LOAD_KN, &kn, &has_kn));
     v->axle_load = has_kn ? kn * 1e3 : 0;
     int has_start;
     /* >= 0: at t = 0 the bridge is at rest and unloaded (SPEC §4), so every
      * vehicle starts on or before the abutment it enters by. */
-    R(rd_number(r, o, "start", RD_OPTIONAL, 0, 1e5, 0,
-                "a distance >= 0 m of the front axle before the abutment it enters by",
+    R(rd_field(r, o, "start", RD_OPTIONAL, F_START,
                 &v->start, &has_start));
     const cJSON *dir = cJSON_GetObjectItemCaseSensitive(o, "direction");
     v->direction = 1;
@@ -730,8 +739,7 @@ static vbi_status read_band(rd *r, const cJSON *o, vbi_road_params *p)
             return rd_fail(r, band, "must be [n1, n2] in cycles/m");
         for (int i = 0; i < 2; i++) {
             const size_t l2 = rd_push_index(r, i);
-            R(rd_number_item(r, cJSON_GetArrayItem(band, i), 0, 1e3, RD_GT,
-                             "a positive spatial frequency in cycles/m", &p->band[i]));
+            R(rd_field_item(r, cJSON_GetArrayItem(band, i), F_BAND, &p->band[i]));
             rd_pop(r, l2);
         }
         if (!(p->band[0] < p->band[1])) {
@@ -766,13 +774,10 @@ static vbi_status read_feature(rd *r, const cJSON *f, vbi_road_params *p, int i)
         return enum_fail(r, cJSON_GetObjectItemCaseSensitive(f, "type"), types,
                          "must be \"bump\", \"ramp\" or \"step\"");
     }
-    R(rd_number(r, f, "x", RD_REQUIRED, -1e5, 1e5, 0,
-                "the position in m where the feature starts", &fp->x, NULL));
-    R(rd_number(r, f, "height", RD_REQUIRED, -1, 1, 0,
-                "a height in m between -1 and 1", &fp->height, NULL));
+    R(rd_field(r, f, "x", RD_REQUIRED, F_FEAT_X, &fp->x, NULL));
+    R(rd_field(r, f, "height", RD_REQUIRED, F_FEAT_HEIGHT, &fp->height, NULL));
     int has_len;
-    R(rd_number(r, f, "length", fp->type == VBI_FEATURE_STEP ? RD_OPTIONAL : RD_REQUIRED,
-                0, 1e3, RD_GT, "a positive length in m", &fp->length, &has_len));
+    R(rd_field(r, f, "length", fp->type == VBI_FEATURE_STEP ? RD_OPTIONAL : RD_REQUIRED, F_FEAT_LENGTH, &fp->length, &has_len));
     if (fp->type == VBI_FEATURE_STEP && has_len) {
         rd_push(r, "length");
         return rd_fail(r, NULL, "a step has no length (use a ramp for a gradual rise)");
@@ -841,8 +846,7 @@ static vbi_status read_road(rd *r, const cJSON *o, vbi_case *c, double *approach
         p->gd_n0 = gd;
     }
     double gd_explicit = 0;
-    R(rd_number(r, o, "Gd_n0", RD_OPTIONAL, 0, 1, RD_GT,
-                "a positive roughness coefficient Gd(n0) in m^3", &gd_explicit, &has_gd));
+    R(rd_field(r, o, "Gd_n0", RD_OPTIONAL, F_GD_N0, &gd_explicit, &has_gd));
     if (has_gd) {
         if (has_class && !strcmp(cls, "smooth")) {
             rd_push(r, "Gd_n0");
@@ -858,26 +862,25 @@ static vbi_status read_road(rd *r, const cJSON *o, vbi_case *c, double *approach
         return rd_fail(r, NULL,
                        "needs a class letter (and no Gd_n0) to draw Gd(n0) within the class");
     }
-    R(rd_number(r, o, "waviness", RD_OPTIONAL, 0, 10, RD_GT,
-                "a positive waviness exponent w (ISO 8608: 2)", &p->waviness, NULL));
+    R(rd_field(r, o, "waviness", RD_OPTIONAL, F_WAVINESS, &p->waviness, NULL));
     R(read_band(r, o, p));
-    long seed = 1;
-    R(rd_integer(r, o, "seed", RD_OPTIONAL, 0, 9007199254740992L,
-                 "an integer seed from 0 to 2^53", &seed, NULL));
+    double seed = 1;
+    R(rd_field(r, o, "seed", RD_OPTIONAL, F_SEED, &seed, NULL));
     p->seed = (uint64_t)seed;
     c->road_class = has_class && strcmp(cls, "smooth") != 0 && !has_gd ? cls[0] : 0;
+    /* as given, for a study that varies the class or Gd_n0 (src/io/apply.c) */
+    c->given.road_class = !has_class ? 0 : strcmp(cls, "smooth") ? cls[0] : 'S';
+    c->given.has_gd = has_gd;
+    c->given.gd_n0 = gd_explicit;
     c->road_gd_random = random_gd;
     if (random_gd) {
         vbi_status st = vbi_road_class_gd_random(cls[0], p->seed, &p->gd_n0, r->err);
         if (st)
             return st;
     }
-    R(rd_number(r, o, "moving_average", RD_OPTIONAL, 0, 10, 0,
-                "a tyre patch length >= 0 in m (at most 10)", &p->moving_average, NULL));
-    R(rd_number(r, o, "spacing", RD_OPTIONAL, 1e-4, 1, 0,
-                "a grid spacing in m from 0.0001 to 1", &p->spacing, NULL));
-    R(rd_number(r, o, "approach_length", RD_OPTIONAL, 0, 1e5, 0,
-                "a run-up length >= 0 in m", approach, NULL));
+    R(rd_field(r, o, "moving_average", RD_OPTIONAL, F_MOVING_AVERAGE, &p->moving_average, NULL));
+    R(rd_field(r, o, "spacing", RD_OPTIONAL, F_SPACING, &p->spacing, NULL));
+    R(rd_field(r, o, "approach_length", RD_OPTIONAL, F_APPROACH, approach, NULL));
 
     const cJSON *feats = cJSON_GetObjectItemCaseSensitive(o, "features");
     if (feats) {
@@ -904,7 +907,7 @@ static vbi_status read_analysis(rd *r, const cJSON *o, vbi_analysis_params *a, d
 {
     R(rd_object(r, o, analysis_keys));
     R(read_speed(r, o, speed, has_speed));
-    R(rd_number(r, o, "dt", RD_OPTIONAL, 0, 1, RD_GT, "a positive time step in s (at most 1)",
+    R(rd_field(r, o, "dt", RD_OPTIONAL, F_DT,
                 &a->dt, NULL));
     char s[24];
     int present;
@@ -949,10 +952,8 @@ static vbi_status read_analysis(rd *r, const cJSON *o, vbi_analysis_params *a, d
                              "must be \"compression_only\" or \"linear\"");
         }
     }
-    R(rd_number(r, o, "free_vibration", RD_OPTIONAL, 0, 3600, 0,
-                "a duration >= 0 in s (at most 3600)", &a->free_vibration, NULL));
-    R(rd_number(r, o, "daf_point", RD_OPTIONAL, 0, 1e5, 0,
-                "a position on the bridge in m from the left abutment", &a->daf_point, NULL));
+    R(rd_field(r, o, "free_vibration", RD_OPTIONAL, F_FREE_VIBRATION, &a->free_vibration, NULL));
+    R(rd_field(r, o, "daf_point", RD_OPTIONAL, F_DAF_POINT, &a->daf_point, NULL));
     return VBI_OK;
 }
 
@@ -968,7 +969,7 @@ static vbi_status read_output(rd *r, const cJSON *o, vbi_analysis_params *a)
         int i = 0;
         for (const cJSON *p = pts->child; p; p = p->next, i++) {
             const size_t l2 = rd_push_index(r, i);
-            R(rd_number_item(r, p, 0, 1e5, 0, "a position on the bridge in m", &a->points[i]));
+            R(rd_field_item(r, p, F_POINT, &a->points[i]));
             rd_pop(r, l2);
         }
         a->n_points = i;
@@ -982,10 +983,9 @@ static vbi_status read_fatigue(rd *r, const cJSON *o, vbi_analysis_params *a)
 {
     R(rd_object(r, o, fatigue_keys));
     double cat = 71;
-    R(rd_number(r, o, "detail_category", RD_OPTIONAL, 0, 1000, RD_GT,
-                "an EN 1993-1-9 detail category in MPa (e.g. 71)", &cat, NULL));
+    R(rd_field(r, o, "detail_category", RD_OPTIONAL, F_DETAIL, &cat, NULL));
     a->fatigue_detail = cat * 1e6;
-    R(rd_number(r, o, "gamma_Mf", RD_OPTIONAL, 1, 10, 0, "a partial factor >= 1",
+    R(rd_field(r, o, "gamma_Mf", RD_OPTIONAL, F_GAMMA_MF,
                 &a->fatigue_gamma_Mf, NULL));
     return VBI_OK;
 }
@@ -993,8 +993,7 @@ static vbi_status read_fatigue(rd *r, const cJSON *o, vbi_analysis_params *a)
 static vbi_status read_codes(rd *r, const cJSON *o, vbi_analysis_params *a)
 {
     R(rd_object(r, o, codes_keys));
-    R(rd_number(r, o, "joint_distance", RD_OPTIONAL, 0, 1e5, 0,
-                "a distance >= 0 in m from an expansion joint", &a->joint_distance, NULL));
+    R(rd_field(r, o, "joint_distance", RD_OPTIONAL, F_JOINT, &a->joint_distance, NULL));
     return VBI_OK;
 }
 
@@ -1010,7 +1009,7 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
 {
     const int check_only = flags & DOC_CHECK_ONLY;
     memset(c, 0, sizeof *c);
-    rd rr = {doc, err, "", check_only};
+    rd rr = {doc, err, "", check_only, NULL};
     rd *r = &rr;
     vbi_status st;
     const cJSON *root = doc->root;
@@ -1042,7 +1041,7 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
         st = rd_fail(r, NULL, "missing: the configuration needs a bridge");
         goto fail;
     }
-    TRY(read_bridge(r, b, &c->bridge));
+    TRY(read_bridge(r, b, &c->bridge, &c->given));
     rd_pop(r, len);
     double L = 0;
     for (int j = 0; j < c->bridge.n_spans; j++)
@@ -1127,8 +1126,15 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
         c->n_vehicles = i;
         rd_pop(r, len);
     }
+    c->given.known = 1;
+    c->given.has_speed = has_speed;
+    c->given.speed = has_speed ? speed : 0;
+    c->given.approach_length = approach;
+    c->given.daf_point_default = isnan(c->analysis.daf_point);
     for (int i = 0; i < c->n_vehicles; i++) {
         vbi_vehicle_params *v = &c->vehicles[i];
+        c->given.start_from_approach[i] = !isfinite(v->start);
+        c->given.speed_from_analysis[i] = !isfinite(v->speed);
         if (!isfinite(v->start))
             v->start = approach;
         if (!isfinite(v->speed)) {
@@ -1219,6 +1225,26 @@ static int partner_value(const rd *r, const char *partner, double *v)
     return 1;
 }
 
+/* The case a block's values apply to, validated without its files and
+ * blocks; NULL when it is invalid (its values' checks then say why) or on
+ * allocation failure. */
+static vbi_case *block_base(const vbi_doc *doc)
+{
+    vbi_case *c = vbi_malloc(1, sizeof *c);
+    vbi_error e;
+    if (c && doc_to_case(doc, c, &e, DOC_CHECK_ONLY) != VBI_OK) {
+        vbi_free(c);
+        c = NULL;
+    }
+    return c;
+}
+
+static void block_base_free(vbi_case *c)
+{
+    vbi_case_free(c);
+    vbi_free(c);
+}
+
 static vbi_status check_value(rd *r, const char *path, double number, const char *string)
 {
     vbi_doc *copy = NULL;
@@ -1241,8 +1267,17 @@ static vbi_status check_value(rd *r, const char *path, double number, const char
             vbi_case_free(&c);
     }
     vbi_doc_destroy(copy);
-    if (!st)
+    if (!st) {
+        /* and one the study's apply step can set on the case (src/io/apply.c) */
+        vbi_error why;
+        if (r->base && !r->base->tried) {
+            r->base->tried = 1;
+            r->base->c = block_base(r->doc);
+        }
+        if (r->base && r->base->c && io_apply_path_check(r->base->c, path, &why))
+            return rd_fail(r, NULL, "%s: %s", path, why.msg);
         return VBI_OK;
+    }
     /* A message about the value names --set: say where the value came from
      * instead. Anything else (no memory, an error elsewhere in the
      * document) is passed on as it is. */
@@ -1391,10 +1426,32 @@ static vbi_status read_axis(rd *r, const cJSON *v, vbi_study_axis *ax)
     return VBI_OK;
 }
 
+static vbi_status doc_study(const vbi_doc *doc, rd_base *base, vbi_study_params *s,
+                            vbi_error *err);
+static vbi_status doc_sobol(const vbi_doc *doc, rd_base *base, vbi_sobol_params *s,
+                            vbi_error *err);
+
 vbi_status vbi_doc_study(const vbi_doc *doc, vbi_study_params *s, vbi_error *err)
 {
+    rd_base base = {NULL, 0};
+    const vbi_status st = doc_study(doc, &base, s, err);
+    block_base_free(base.c);
+    return st;
+}
+
+vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err)
+{
+    rd_base base = {NULL, 0};
+    const vbi_status st = doc_sobol(doc, &base, s, err);
+    block_base_free(base.c);
+    return st;
+}
+
+static vbi_status doc_study(const vbi_doc *doc, rd_base *base, vbi_study_params *s,
+                            vbi_error *err)
+{
     memset(s, 0, sizeof *s);
-    rd rr = {doc, err, "study", 0};
+    rd rr = {doc, err, "study", 0, base};
     rd *r = &rr;
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(doc->root, "study");
     if (!o)
@@ -1459,10 +1516,11 @@ fail:
     return st;
 }
 
-vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err)
+static vbi_status doc_sobol(const vbi_doc *doc, rd_base *base, vbi_sobol_params *s,
+                            vbi_error *err)
 {
     memset(s, 0, sizeof *s);
-    rd rr = {doc, err, "sobol", 0};
+    rd rr = {doc, err, "sobol", 0, base};
     rd *r = &rr;
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(doc->root, "sobol");
     if (!o)

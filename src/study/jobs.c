@@ -70,7 +70,7 @@ vbi_status vbi_job_run(const vbi_case_source *src, const vbi_job *job, const vbi
         st = vbi_error_set(err, VBI_ENOMEM, "out of memory for a job");
         goto done;
     }
-    st = src->make(src->ctx, job, c, err);
+    st = src->make(src, job, c, err);
     if (st)
         goto done;
     c->analysis.histories = 0;

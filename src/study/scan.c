@@ -43,7 +43,7 @@ static vbi_status scan_road(const vbi_case_source *src, const double *speeds, in
     vbi_case *ci = vbi_malloc(1, sizeof *ci);
     if (!ci)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the scan");
-    vbi_status st = src->make(src->ctx, &j0, ci, err);
+    vbi_status st = src->make(src, &j0, ci, err);
     if (st) {
         vbi_free(ci);
         return st;
