@@ -2,8 +2,14 @@
  * clock), for before/after comparisons on a loaded machine: the wall clock
  * measures the other processes too, the thread's CPU time mostly not. The
  * seed case on the modal path (10 modes, static correction) and on the fem
- * path at 40 and 400 elements per span, histories off; the minimum over
+ * path at 40, 100 and 400 elements per span, histories off; the minimum over
  * repetitions is reported (contention only ever adds time).
+ *
+ * Two figures per case: the whole vbi_run (set-up included) per step, and
+ * the integration alone (vbi_results.integration_cpu_s: every step and the
+ * recorder's observation of it) per step, which is what "a step costs"
+ * means in issue 17's goals; those print as "figure:" lines
+ * (bench/run.sh collects them).
  *
  *   bench_step_cpu REPS      (from the repository root) */
 #include <stdio.h>
@@ -22,7 +28,12 @@ static double cpu_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double per_step(const char *const *sets, int reps, long *steps)
+typedef struct timing {
+    double run, step; /* s per step: whole vbi_run, integration only */
+    long steps;
+} timing;
+
+static timing per_step(const char *const *sets, int reps)
 {
     vbi_error err;
     vbi_doc *doc;
@@ -46,7 +57,7 @@ static double per_step(const char *const *sets, int reps, long *steps)
         fprintf(stderr, "bench_step_cpu: %s\n", err.msg);
         exit(1);
     }
-    double best = 1e30;
+    timing best = {1e30, 1e30, 0};
     for (int r = 0; r < reps; r++) {
         vbi_results res;
         const double t0 = cpu_now();
@@ -55,14 +66,17 @@ static double per_step(const char *const *sets, int reps, long *steps)
             exit(1);
         }
         const double t = cpu_now() - t0;
-        *steps = res.steps;
+        best.steps = res.steps;
+        /* steps + 1 observations (step 0 too), steps integrations */
+        if (t / (double)(res.steps + 1) < best.run)
+            best.run = t / (double)(res.steps + 1);
+        if (res.integration_cpu_s / (double)res.steps < best.step)
+            best.step = res.integration_cpu_s / (double)res.steps;
         vbi_results_free(&res);
-        if (t < best)
-            best = t;
     }
     vbi_model_destroy(m);
     vbi_case_free(&c);
-    return best / (double)(*steps + 1);
+    return best;
 }
 
 int main(int argc, char **argv)
@@ -71,15 +85,25 @@ int main(int argc, char **argv)
     const int reps = argc > 1 ? atoi(argv[1]) : 20;
     const char *modal[] = {"output.histories=false", NULL};
     const char *fem40[] = {"output.histories=false", "analysis.solver=fem", NULL};
+    const char *fem100[] = {"output.histories=false", "analysis.solver=fem",
+                            "bridge.elements_per_span=100", NULL};
     const char *fem400[] = {"output.histories=false", "analysis.solver=fem",
                             "bridge.elements_per_span=400", NULL};
-    long n;
-    const double a = per_step(modal, reps, &n);
+    const timing a = per_step(modal, reps);
     printf("modal (10 modes)  %8.3f us/step  (%ld steps, min of %d runs, thread CPU time)\n",
-           1e6 * a, n, reps);
-    const double b = per_step(fem40, reps, &n);
-    printf("fem, 80 DOFs      %8.3f us/step\n", 1e6 * b);
-    const double c = per_step(fem400, reps / 4 > 0 ? reps / 4 : 1, &n);
-    printf("fem, 800 DOFs     %8.3f us/step\n", 1e6 * c);
+           1e6 * a.run, a.steps, reps);
+    const timing b = per_step(fem40, reps);
+    printf("fem, 80 DOFs      %8.3f us/step\n", 1e6 * b.run);
+    const timing d = per_step(fem100, reps);
+    printf("fem, 200 DOFs     %8.3f us/step\n", 1e6 * d.run);
+    const timing e = per_step(fem400, reps / 4 > 0 ? reps / 4 : 1);
+    printf("fem, 800 DOFs     %8.3f us/step\n", 1e6 * e.run);
+    printf("integration only (the step and its observation, set-up left out):\n");
+    printf("modal (10 modes)  %8.3f us/step\n", 1e6 * a.step);
+    printf("fem, 80 DOFs      %8.3f us/step\n", 1e6 * b.step);
+    printf("fem, 200 DOFs     %8.3f us/step\n", 1e6 * d.step);
+    printf("fem, 800 DOFs     %8.3f us/step\n", 1e6 * e.step);
+    printf("figure: modal_step_10modes_us %.3f us goal <= 0.25\n", 1e6 * a.step);
+    printf("figure: fem_step_100el_us %.3f us goal <= 4\n", 1e6 * d.step);
     return 0;
 }

@@ -98,7 +98,10 @@ typedef struct vbi_results {
     double resonance_risk;
     int n_warnings;
     char warnings[VBI_MAX_WARNINGS][VBI_WARNING_SIZE];
-    double time_s, setup_s, integration_s;
+    double time_s, setup_s, integration_s; /* s, wall clock */
+    double integration_cpu_s;  /* s, this thread's CPU time in the integration
+                                  (benchmarks: unlike the wall clock it leaves out
+                                  other processes); not in the run document */
     vbi_history history;       /* empty unless analysis.histories          */
 } vbi_results;
 

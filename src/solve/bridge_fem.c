@@ -2,6 +2,7 @@
  * per step O(n). A0_bb = K + a1 C + a0 M (Rayleigh C = alpha M + beta K) is
  * factored once (dpbtrf) and applied with banded solves. */
 #include <lapacke.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "common/alloc.h"
@@ -33,6 +34,26 @@ static void fem_solve(const vbi_sim *s, double *y)
                         s->nb);
 }
 
+/* out = A x + B z for symmetric A and B in the same upper band storage (kd
+ * superdiagonals), in one sweep over the columns: column j gives out[j] its
+ * part from the diagonal up (a sum of its own) and adds its entries to the
+ * rows above. Measured at n = 200, kd = 3: half the time of two
+ * vbi_band_symv calls and their sum. */
+static void band_symv2(int n, int kd, const double *A, const double *x, const double *B,
+                       const double *z, double *out)
+{
+    for (int j = 0; j < n; j++) {
+        const int i0 = j - kd > 0 ? j - kd : 0;
+        double acc = BAND(A, kd, j, j) * x[j] + BAND(B, kd, j, j) * z[j];
+        for (int i = i0; i < j; i++) {
+            const double a = BAND(A, kd, i, j), b = BAND(B, kd, i, j);
+            out[i] += a * x[j] + b * z[j];
+            acc += a * x[i] + b * z[i];
+        }
+        out[j] = acc;
+    }
+}
+
 /* C = alpha M + beta K (Rayleigh): M (a0 d + a2 v + a + alpha (a1 d + v)) + beta K (a1 d + v) */
 static void fem_history(vbi_sim *s, const double *d, const double *v, const double *a,
                         double *out)
@@ -43,10 +64,7 @@ static void fem_history(vbi_sim *s, const double *d, const double *v, const doub
         s->t1[i] = s->a0 * d[i] + s->a2 * v[i] + a[i] + al * cv;
         s->t2[i] = be * cv;
     }
-    vbi_band_symv(s->nb, s->b->kd, s->b->M_band, s->t1, out);
-    vbi_band_symv(s->nb, s->b->kd, s->b->K_band, s->t2, s->w);
-    for (int i = 0; i < s->nb; i++)
-        out[i] += s->w[i];
+    band_symv2(s->nb, s->b->kd, s->b->M_band, s->t1, s->b->K_band, s->t2, out);
 }
 
 /* The element's free DOFs and their Hermite values at the contact. */
@@ -61,6 +79,104 @@ static void fem_contact_vector(const vbi_sim *s, contact *c)
             c->dh[c->m] = L->dN[i];
             c->m++;
         }
+}
+
+static vbi_status fem_contacts_setup(vbi_sim *s, vbi_error *err)
+{
+    const size_t nb = (size_t)s->nb;
+    s->colrhs = vbi_malloc(4 * (size_t)(s->nc > 0 ? s->nc : 1) * nb, sizeof(double));
+    if (!s->colrhs)
+        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
+    for (int i = 0; i < s->nc; i++) {
+        contact *c = &s->ct[i];
+        c->col_element = -1;
+        if (c->dof < 0)
+            continue;
+        c->colmem = vbi_calloc(5 * nb, sizeof(double));
+        if (!c->colmem)
+            return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
+    }
+    return VBI_OK;
+}
+
+/* The wheel has entered another element: keep the columns of the DOFs the
+ * two elements share (the node it has just crossed) and queue the others,
+ * as unit vectors in s->colrhs from column *nnew on, to be solved. */
+static void fem_remap_columns(vbi_sim *s, contact *c, double **dest, int *nnew)
+{
+    const size_t nb = (size_t)s->nb;
+    double *old[4];
+    int old_dof[4], slot_used[4] = {0, 0, 0, 0};
+    for (int j = 0; j < 4; j++) {
+        old[j] = c->col_element >= 0 ? c->col[j] : NULL;
+        old_dof[j] = c->col_dof[j];
+    }
+    for (int i = 0; i < 4; i++) {
+        const int g = c->loc.dofs[i];
+        c->col_dof[i] = g;
+        c->col[i] = NULL;
+        for (int j = 0; j < 4 && g >= 0; j++)
+            if (old[j] && old_dof[j] == g) {
+                c->col[i] = old[j];
+                slot_used[(old[j] - c->colmem) / (ptrdiff_t)nb] = 1;
+            }
+    }
+    for (int i = 0; i < 4; i++) {
+        if (c->col_dof[i] < 0 || c->col[i])
+            continue;
+        int q = 0;
+        while (slot_used[q])
+            q++;
+        slot_used[q] = 1;
+        c->col[i] = c->colmem + (size_t)q * nb;
+        double *r = s->colrhs + (size_t)*nnew * nb;
+        memset(r, 0, sizeof(double) * nb);
+        r[c->col_dof[i]] = 1;
+        dest[(*nnew)++] = c->col[i];
+    }
+    c->col_element = c->loc.element;
+}
+
+/* z_c = sum_i N_i A0_bb^{-1} e_{g_i} over the element's free DOFs, from
+ * columns kept while the wheel stays in the element: a wheel crosses an
+ * element in many steps, so most steps solve no column at all, and the few
+ * new ones of a step are solved in one banded call (nrhs > 1). */
+static void fem_contact_columns(vbi_sim *s)
+{
+    const size_t nb = (size_t)s->nb;
+    double *dest[64];
+    int nnew = 0;
+    for (int i = 0; i < s->nc; i++) {
+        contact *c = &s->ct[i];
+        if (c->dof >= 0 && c->m && c->col_element != c->loc.element)
+            fem_remap_columns(s, c, dest, &nnew);
+        if (nnew > 60 || (i == s->nc - 1 && nnew > 0)) {
+            LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', s->nb, s->b->kd, nnew, s->A0band,
+                                s->b->kd + 1, s->colrhs, s->nb);
+            for (int q = 0; q < nnew; q++)
+                memcpy(dest[q], s->colrhs + (size_t)q * nb, sizeof(double) * nb);
+            nnew = 0;
+        }
+    }
+    for (int i = 0; i < s->nc; i++) {
+        contact *c = &s->ct[i];
+        if (c->dof < 0)
+            continue;
+        double *z = c->z;
+        if (!c->m) {
+            memset(z, 0, sizeof(double) * nb);
+            continue;
+        }
+        /* a restrained DOF has no column: a zero one in its place (colmem's
+         * fifth) keeps this one pass over the vector */
+        const double *c0 = c->col[0] ? c->col[0] : c->colmem + 4 * nb,
+                     *c1 = c->col[1] ? c->col[1] : c->colmem + 4 * nb,
+                     *c2 = c->col[2] ? c->col[2] : c->colmem + 4 * nb,
+                     *c3 = c->col[3] ? c->col[3] : c->colmem + 4 * nb;
+        const double *N = c->loc.N;
+        for (size_t r = 0; r < nb; r++)
+            z[r] = N[0] * c0[r] + N[1] * c1[r] + N[2] * c2[r] + N[3] * c3[r];
+    }
 }
 
 static int fem_contact_capacity(const vbi_sim *s)
@@ -132,6 +248,7 @@ static void fem_release(vbi_sim *s)
 {
     vbi_free(s->A0band);
     vbi_free(s->Mchol);
+    vbi_free(s->colrhs);
 }
 
 const bridge_ops solve_bridge_fem = {
@@ -142,6 +259,8 @@ const bridge_ops solve_bridge_fem = {
     fem_contact_vector,
     fem_contact_capacity,
     fem_initial_acceleration,
+    fem_contacts_setup,
+    fem_contact_columns,
     fem_prepare_responses,
     fem_site_setup,
     fem_site_row,

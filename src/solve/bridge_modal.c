@@ -59,6 +59,29 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
     c->m = s->k;
 }
 
+static vbi_status modal_contacts_setup(vbi_sim *s, vbi_error *err)
+{
+    (void)s;
+    (void)err;
+    return VBI_OK;
+}
+
+/* z_c = A0_bb^{-1} h_c: the operator is diagonal. */
+static void modal_contact_columns(vbi_sim *s)
+{
+    for (int i = 0; i < s->nc; i++) {
+        contact *c = &s->ct[i];
+        if (c->dof < 0)
+            continue;
+        if (!c->m) {
+            memset(c->z, 0, sizeof(double) * (size_t)s->nb);
+            continue;
+        }
+        for (int j = 0; j < s->k; j++)
+            c->z[j] = c->h[j] / s->bdiag[j];
+    }
+}
+
 static int modal_contact_capacity(const vbi_sim *s)
 {
     return s->k > 4 ? s->k : 4;
@@ -172,6 +195,8 @@ const bridge_ops solve_bridge_modal = {
     modal_contact_vector,
     modal_contact_capacity,
     modal_initial_acceleration,
+    modal_contacts_setup,
+    modal_contact_columns,
     modal_prepare_responses,
     modal_site_setup,
     modal_site_row,

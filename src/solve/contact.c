@@ -62,7 +62,7 @@ vbi_status solve_contacts_setup(vbi_sim *s, vbi_error *err)
             }
         }
     }
-    return VBI_OK;
+    return s->ops->contacts_setup(s, err);
 }
 
 void solve_contacts_free(vbi_sim *s)
@@ -73,6 +73,7 @@ void solve_contacts_free(vbi_sim *s)
             vbi_free(s->ct[i].h);
             vbi_free(s->ct[i].dh);
             vbi_free(s->ct[i].z);
+            vbi_free(s->ct[i].colmem);
         }
     vbi_free(s->ct);
     vbi_free(s->act);
@@ -152,17 +153,13 @@ int solve_contacts_load(vbi_sim *s)
 void solve_contacts_columns(vbi_sim *s)
 {
     const int nvv = s->nv > 0 ? s->nv : 1;
+    if (s->bridge_live)
+        s->ops->contact_columns(s);
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
         if (c->dof < 0)
             continue;
-        double *z = c->z;
-        memset(z, 0, sizeof(double) * (size_t)s->nb);
-        if (c->m && s->bridge_live) {
-            for (int p = 0; p < c->m; p++)
-                z[c->idx[p]] = c->h[p];
-            s->ops->solve(s, z);
-        }
+        double *z = c->z; /* its bridge part: zero (calloc) until the bridge is live */
         const double *col = s->Vzinv + (size_t)i * nvv;
         for (int q = 0; q < s->nv; q++)
             z[s->nb + q] = -col[q];
@@ -243,12 +240,15 @@ static int small_solve(int n, double *A, double *b)
  * w = y - Z_S beta_S. */
 static vbi_status solve_active(vbi_sim *s, int na, double *x)
 {
-    const int n = s->n;
-    memcpy(x, s->y, sizeof(double) * (size_t)n);
+    const int n = s->n, lo = solve_first_live(s);
+    memcpy(x + lo, s->y + lo, sizeof(double) * (size_t)(n - lo));
+    /* restrict: the columns never overlap the state, so the loops vectorise */
+    double *restrict xr = x;
     for (int p = 0; p < na; p++) {
         const contact *c = &s->ct[s->act[p]];
-        for (int i = 0; i < n; i++)
-            x[i] -= c->z[i] * c->beta;
+        const double *restrict z = c->z, beta = c->beta;
+        for (int i = lo; i < n; i++)
+            xr[i] -= z[i] * beta;
     }
     if (na == 0)
         return VBI_OK;
@@ -261,9 +261,9 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     if (small_solve(na, s->cap, s->capu) != 0)
         return VBI_ECONTACT;
     for (int q = 0; q < na; q++) {
-        const contact *c = &s->ct[s->act[q]];
-        for (int i = 0; i < n; i++)
-            x[i] -= c->z[i] * s->capu[q];
+        const double *restrict z = s->ct[s->act[q]].z, u = s->capu[q];
+        for (int i = lo; i < n; i++)
+            xr[i] -= z[i] * u;
     }
     return VBI_OK;
 }

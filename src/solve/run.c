@@ -13,12 +13,14 @@
 
 static const double TWO_PI = 6.28318530717958647692;
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
 
 /* What the run was: solver, sizes, frequencies, static loads. */
 static void describe(const vbi_sim *s, vbi_results *r)
@@ -146,7 +148,7 @@ vbi_status vbi_run(const vbi_case *c, const vbi_model *model, const vbi_road *ro
         (st = make_recorder(s, fcut, &rec, &vw, err)))
         goto done;
     r->setup_s = now_s() - t_start;
-    const double t_int = now_s();
+    const double t_int = now_s(), cpu_int = clock_s(CLOCK_THREAD_CPUTIME_ID);
     observe(s, rec, &vw);
     while (!vbi_sim_done(s)) {
         if ((st = vbi_sim_step(s, 1, err)))
@@ -154,6 +156,7 @@ vbi_status vbi_run(const vbi_case *c, const vbi_model *model, const vbi_road *ro
         observe(s, rec, &vw);
     }
     r->integration_s = now_s() - t_int;
+    r->integration_cpu_s = clock_s(CLOCK_THREAD_CPUTIME_ID) - cpu_int;
     describe(s, r);
     setup_warnings(s, fcut, r);
     st = vbi_recorder_finish(rec, r, err);

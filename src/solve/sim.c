@@ -9,6 +9,7 @@
  * modal path O(k) -- every coordinate is still coupled to the vehicle every
  * step. Newmark (1959), average acceleration: a0 = 4/dt^2, a1 = 2/dt,
  * a2 = 4/dt. */
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -332,7 +333,8 @@ vbi_status vbi_sim_create(const vbi_case *c, const vbi_model *model, const vbi_r
 /* b0 = history terms of bridge and vehicles (the loads follow in contact.c). */
 static void step_rhs(vbi_sim *s, int vehicles_on)
 {
-    memset(s->b0, 0, sizeof(double) * (size_t)s->n);
+    const int lo = solve_first_live(s);
+    memset(s->b0 + lo, 0, sizeof(double) * (size_t)(s->n - lo));
     if (s->bridge_live)
         s->ops->history(s, s->xn, s->xd, s->xdd, s->b0);
     if (!vehicles_on || s->nv == 0)
@@ -352,7 +354,8 @@ static void step_rhs(vbi_sim *s, int vehicles_on)
 /* y = A0^{-1} b0 (block-diagonal: bridge ops, the vehicles' inverse). */
 static void step_free_solution(vbi_sim *s, int vehicles_on)
 {
-    memcpy(s->y, s->b0, sizeof(double) * (size_t)s->n);
+    const int lo = solve_first_live(s);
+    memcpy(s->y + lo, s->b0 + lo, sizeof(double) * (size_t)(s->n - lo));
     if (s->bridge_live)
         s->ops->solve(s, s->y);
     if (s->nv == 0 || !vehicles_on)
@@ -377,13 +380,18 @@ static int step_update(vbi_sim *s, int vehicles_on)
             s->xd[q] = 0;
             s->xdd[q] = 0;
         }
+    /* locals and restrict: the vectors never overlap, so the loop
+     * vectorises; finiteness as an integer AND of comparisons (no branch) */
+    const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
+    const double *restrict x = s->x, *restrict xn = s->xn;
+    double *restrict xd = s->xd, *restrict xdd = s->xdd;
     int finite = 1;
-    for (int i = 0; i < s->n; i++) {
-        const double dx = s->x[i] - s->xn[i];
-        const double acc = s->a0 * dx - s->a2 * s->xd[i] - s->xdd[i];
-        s->xd[i] = s->a1 * dx - s->xd[i];
-        s->xdd[i] = acc;
-        finite &= isfinite(s->x[i]) && isfinite(acc);
+    for (int i = solve_first_live(s); i < s->n; i++) {
+        const double dx = x[i] - xn[i];
+        const double acc = a0 * dx - a2 * xd[i] - xdd[i];
+        xd[i] = a1 * dx - xd[i];
+        xdd[i] = acc;
+        finite &= (fabs(x[i]) <= DBL_MAX) & (fabs(acc) <= DBL_MAX);
     }
     return finite;
 }
@@ -393,7 +401,8 @@ static vbi_status step_once(vbi_sim *s, vbi_error *err)
     s->step++;
     const double t = (double)s->step * s->dt;
     const int vehicles_on = s->step <= s->n_exit;
-    memcpy(s->xn, s->x, sizeof(double) * (size_t)s->n);
+    const int lo = solve_first_live(s);
+    memcpy(s->xn + lo, s->x + lo, sizeof(double) * (size_t)(s->n - lo));
     if (vehicles_on) {
         vbi_status st = solve_contacts_locate(s, t, err);
         if (st)

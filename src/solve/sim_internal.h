@@ -49,6 +49,12 @@ typedef struct contact {
     double rho, drho; /* road elevation and slope */
     double beta;
     double *z;        /* A0^{-1} r_c, length n */
+    /* fem: the bridge parts A0_bb^{-1} e_g of the DOFs g of the element under
+     * the wheel (NULL for a restrained DOF), kept while the wheel stays in it */
+    int col_element;  /* element of the kept columns, -1 none */
+    int col_dof[4];
+    double *col[4];   /* into colmem: 4 x nb, then a zero column */
+    double *colmem;
     int active;
     double force;     /* N, compression positive, 0 when airborne */
 } contact;
@@ -69,6 +75,11 @@ typedef struct bridge_ops {
     int (*contact_capacity)(const vbi_sim *s);
     /* Bridge accelerations at t = 0 from the loads already in xdd: M u'' = f. */
     vbi_status (*initial_acceleration)(vbi_sim *s, vbi_error *err);
+    /* Per-contact storage of the path, after the contacts are made. */
+    vbi_status (*contacts_setup)(vbi_sim *s, vbi_error *err);
+    /* The bridge part of z_c = A0^{-1} r_c of every tyre contact (zero when
+     * its contact vector is empty), from the contact vectors of the step. */
+    void (*contact_columns)(vbi_sim *s);
     /* Per-step vectors the site responses share (after the loads are set). */
     void (*prepare_responses)(vbi_sim *s);
     /* Extra per-site data, and what flexibility row r (of DOF g) adds to it. */
@@ -127,7 +138,13 @@ struct vbi_sim {
     double *force_view, *F0_view;
     int *on_view, *lost_view, *veh_view;
     double *rhs;          /* FE-sized scratch for site set-up */
+    double *colrhs;       /* fem: nb x 4 nc, the new contact columns of a step */
 };
+
+/* The first coordinate the step must touch: until a wheel reaches the
+ * bridge its coordinates (state, loads, free solution, contact columns) are
+ * exactly zero and stay so, and the step need only move the vehicles. */
+static inline int solve_first_live(const vbi_sim *s) { return s->bridge_live ? 0 : s->nb; }
 
 /* K^{-1} F at the site element's DOFs for the on-bridge wheel loads, static
  * (ks) and, when kd is not NULL, dynamic (kd), in one pass over the
