@@ -553,6 +553,53 @@ static void modal_all_modes_is_fem(void)
     vbi_results_free(&rm);
 }
 
+/* The fem path keeps the columns A0^{-1} e_g of the element under each
+ * wheel while the wheel stays in it and solves only the new ones when it
+ * crosses (bridge_fem.c). Crossings of every kind against the modal path
+ * with all modes, which keeps nothing (the same system in another basis, so
+ * round-off agreement as in modal_all_modes_is_fem, same 1e-9): at 144 km/h
+ * and dt = 0.05 s a wheel moves 2 m a step, past a whole 1.71 m element, so
+ * no column carries over; at 50 km/h, dt = 1 ms, the vehicle in -x enters
+ * each element over its right node; both carry a rough road. */
+#define CROSSING_CASE \
+    "{ \"bridge\": { \"spans\": [27.4], \"elements_per_span\": 16, \"EI\": 1.93e10," \
+    " \"mass_per_length\": 3350, \"damping\": { \"ratio\": 0.02, \"modes\": [1, 2] } }," \
+    " \"vehicle\": { \"direction\": \"%s\", \"axles\": [ { \"x\": 0, \"mass\": 1500," \
+    " \"tyre_k\": 3.5e6, \"tyre_c\": 2.0e3 }, { \"x\": 3.9, \"mass\": 2100, \"tyre_k\": 3.1e6 } ] }," \
+    " \"road\": { \"class\": \"C\", \"seed\": 5, \"approach_length\": 6 }," \
+    " \"analysis\": { \"speed_kmh\": %g, \"dt\": %g, \"solver\": \"%s\"%s," \
+    " \"free_vibration\": 0.2 }, \"output\": { \"points\": [6.85] } }"
+
+static void fem_columns_across_elements(void)
+{
+    const char *dir[2] = {"+x", "-x"};
+    const double kmh[2] = {144, 50}, dt[2] = {0.05, 0.001};
+    for (int k = 0; k < 2; k++) {
+        char json[2048];
+        vbi_results rf, rm;
+        snprintf(json, sizeof json, CROSSING_CASE, dir[k], kmh[k], dt[k], "fem", "");
+        if (!run_ok(json, &rf))
+            return;
+        snprintf(json, sizeof json, CROSSING_CASE, dir[k], kmh[k], dt[k], "modal",
+                 ", \"modes\": 32, \"static_correction\": true");
+        if (!run_ok(json, &rm)) {
+            vbi_results_free(&rf);
+            return;
+        }
+        const double tol = 1e-9;
+        CHECK(rf.daf.deflection_max > 0);
+        CHECK_REL(rm.daf.deflection_max, rf.daf.deflection_max, tol);
+        CHECK_REL(rm.daf.moment_max, rf.daf.moment_max, tol);
+        CHECK_REL(rm.points[0].deflection_max, rf.points[0].deflection_max, tol);
+        CHECK_REL(rm.shear_support_max, rf.shear_support_max, tol);
+        CHECK_REL(rm.acceleration_max, rf.acceleration_max, tol);
+        for (int a = 0; a < 2; a++)
+            CHECK_REL(rm.contact_force_max[a], rf.contact_force_max[a], tol);
+        vbi_results_free(&rf);
+        vbi_results_free(&rm);
+    }
+}
+
 /* Segments (issue 18) on both solution paths: a bridge with a damaged,
  * heavier stretch, its 14 elements remeshed around the segment ends into 16
  * (32 DOFs); the modal path with all 32 modes is the fem path to 1e-9, as in
@@ -1155,6 +1202,7 @@ int main(void)
     RUN(dt_second_order);
     RUN(energy_conserved_after_exit);
     RUN(modal_all_modes_is_fem);
+    RUN(fem_columns_across_elements);
     RUN(static_axle_loads_sum_to_weight);
     RUN(divergence_detected_on_overflow);
     RUN(error_no_vehicle);
