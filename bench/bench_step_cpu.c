@@ -19,8 +19,6 @@
 #include "vbi/config.h"
 #include "vbi/solve.h"
 
-void openblas_set_num_threads(int);
-
 static double cpu_now(void)
 {
     struct timespec ts;
@@ -81,7 +79,7 @@ static timing per_step(const char *const *sets, int reps)
 
 int main(int argc, char **argv)
 {
-    openblas_set_num_threads(1);
+    vbi_blas_single_thread();
     const int reps = argc > 1 ? atoi(argv[1]) : 20;
     const char *modal[] = {"output.histories=false", NULL};
     const char *fem40[] = {"output.histories=false", "analysis.solver=fem", NULL};
