@@ -4,13 +4,43 @@
  * (vbi_job_apply). The document is not cloned, edited or read again per job,
  * and nothing shared is written, so no lock is needed whatever the driver's
  * threads (OpenMP, Python, MPI ranks with threads). */
+#include <stddef.h>
+#include <string.h>
+
 #include "common/alloc.h"
 #include "vbi/config.h"
+
+/* vbi_case_copy of the parts a case uses: the vehicle slots beyond
+ * n_vehicles (most of the struct's 340 kB) are not copied and keep what c
+ * held, as nothing reads them; about 1 us for the seed case instead of 10. */
+static vbi_status copy_used(vbi_case *c, const vbi_case *base, vbi_error *err)
+{
+    const size_t head = offsetof(vbi_case, vehicles), tail = offsetof(vbi_case, road);
+    memcpy(c, base, head);
+    memcpy(c->vehicles, base->vehicles, sizeof base->vehicles[0] * (size_t)base->n_vehicles);
+    memcpy((char *)c + tail, (const char *)base + tail, sizeof *c - tail);
+    c->road_file_x = c->road_file_z = NULL;
+    c->road.file_x = c->road.file_z = NULL;
+    if (base->road_file_x && base->road.file_n > 0) {
+        const size_t n = base->road.file_n;
+        c->road_file_x = vbi_malloc(n, sizeof(double));
+        c->road_file_z = vbi_malloc(n, sizeof(double));
+        if (!c->road_file_x || !c->road_file_z) {
+            vbi_case_free(c);
+            return vbi_error_set(err, VBI_ENOMEM, "out of memory copying a case");
+        }
+        memcpy(c->road_file_x, base->road_file_x, n * sizeof(double));
+        memcpy(c->road_file_z, base->road_file_z, n * sizeof(double));
+        c->road.file_x = c->road_file_x;
+        c->road.file_z = c->road_file_z;
+    }
+    return VBI_OK;
+}
 
 static vbi_status job_case(const vbi_case *base, const vbi_doc *doc, const vbi_job *job,
                            vbi_case *c, vbi_error *err)
 {
-    vbi_status st = vbi_case_copy(c, base, err);
+    vbi_status st = copy_used(c, base, err);
     if (st)
         return st;
     st = vbi_case_apply(c, job->values, job->n_values, doc, err);
