@@ -22,6 +22,38 @@ static inline double bench_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of the calling thread: per-call costs that a shared machine's
+ * load does not inflate (waiting for a core is not counted). */
+static inline double bench_thread_cpu(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The 1-minute load average (-1 if unreadable): the machine is shared, and
+ * every figure is printed beside how busy it was. */
+static inline double bench_load(void)
+{
+    double load = -1;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &load) != 1)
+            load = -1;
+        fclose(f);
+    }
+    return load;
+}
+
+/* One goal figure, as bench/run.sh collects them into
+ * bench/results/figures.txt: "figure: NAME VALUE UNIT goal OP GOAL", OP one
+ * of <= >= (the goal is met when VALUE OP GOAL). */
+static inline void bench_figure(const char *name, double value, const char *unit,
+                                const char *op, double goal)
+{
+    printf("figure: %s %.4g %s goal %s %.4g\n", name, value, unit, op, goal);
+}
+
 static int bench_cmp(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;

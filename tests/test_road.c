@@ -4,6 +4,7 @@
  * profiles, every input error and every failed allocation of
  * vbi_road_create.
  */
+#include <fftw3.h>
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -266,6 +267,53 @@ static void test_fft_equals_direct_sum(void)
     free(ph);
 }
 
+/* vbi_road_c2r against FFTW's c2r (the transform it replaced, an
+ * independent implementation), on lengths with every radix it has: powers
+ * of 2 and 4, odd parts 3, 5, 7, a prime above 7 (11, 13 and 61: the
+ * generic odd butterfly), n = 2 and the seed case's 16464 = 2^4 3 7^3;
+ * Hermitian spectra with nonzero imaginary parts at 0 and n/2 (which both
+ * ignore). Tolerance: both are sums of n terms by different orders of
+ * operations, round-off about eps log2(n) sum|Y|; 1e-14 sum|Y| is that with
+ * a margin, and orders below any wrong twiddle, sign or index (which gives
+ * errors of order sum|Y|). Bad lengths are refused. */
+static void test_c2r_against_fftw(void)
+{
+    static const size_t ns[] = {2, 4, 6, 8, 10, 14, 16, 22, 26, 30, 42, 64, 98, 122, 250,
+                                1680, 2048, 4374, 8820, 16464};
+    vbi_rng rng;
+    vbi_rng_seed(&rng, 0xf0f0);
+    for (size_t t = 0; t < sizeof ns / sizeof ns[0]; t++) {
+        const size_t n = ns[t], h = n / 2;
+        double(*Y)[2] = malloc((h + 1) * sizeof *Y);
+        fftw_complex *F = fftw_malloc((h + 1) * sizeof *F);
+        double *a = malloc(n * sizeof *a), *b = fftw_malloc(n * sizeof *b);
+        double norm = 0;
+        for (size_t k = 0; k <= h; k++) {
+            Y[k][0] = F[k][0] = vbi_rng_uniform(&rng) - 0.5;
+            Y[k][1] = F[k][1] = vbi_rng_uniform(&rng) - 0.5;
+            norm += (k == 0 || k == h ? 1.0 : 2.0) * hypot(Y[k][0], Y[k][1]);
+        }
+        fftw_plan p = fftw_plan_dft_c2r_1d((int)n, F, b, FFTW_ESTIMATE);
+        fftw_execute(p);
+        fftw_destroy_plan(p);
+        CHECK_INT(vbi_road_c2r(n, Y, a), 0);
+        double worst = 0;
+        for (size_t j = 0; j < n; j++)
+            worst = fmax(worst, fabs(a[j] - b[j]));
+        if (!(worst <= 1e-14 * norm))
+            fprintf(stderr, "  n = %zu: max |c2r - fftw| = %g (sum |Y| %g)\n", n, worst, norm);
+        CHECK(worst <= 1e-14 * norm);
+        free(Y);
+        fftw_free(F);
+        free(a);
+        fftw_free(b);
+    }
+    double Y[70][2] = {{0}}, out[140];
+    CHECK_INT(vbi_road_c2r(7, Y, out), -1);   /* odd */
+    CHECK_INT(vbi_road_c2r(0, Y, out), -1);
+    CHECK_INT(vbi_road_c2r(134, Y, out), -1); /* 2 x 67: a prime above 64 */
+}
+
 static void test_variance_full_period(void)
 {
     /* Deterministic amplitudes: every realisation's variance over one
@@ -464,8 +512,8 @@ static void test_seeds_reproducible(void)
         differ += za[i] != zc[i];
     CHECK(differ == na); /* a neighbouring seed: a different road everywhere */
 
-    /* Same bits from several threads at once: the FFTW planner is locked
-     * and nothing else is shared. */
+    /* Same bits from several threads at once: the transform shares
+     * nothing between calls. */
     enum { T = 8 };
     vbi_road *par[T];
     p.seed = 0xC0FFEE;
@@ -889,6 +937,7 @@ int main(void)
     RUN(test_fft_length);
     RUN(test_lines_exact_energy);
     RUN(test_fft_equals_direct_sum);
+    RUN(test_c2r_against_fftw);
     RUN(test_variance_full_period);
     RUN(test_variance_window_statistical);
     RUN(test_psd_slope);

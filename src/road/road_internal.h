@@ -54,11 +54,18 @@ size_t vbi_road_fft_length(size_t n_grid, double dx, double n_low);
 void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
                     const double band[2], uint64_t seed, double *amp, double *phase);
 
+/* out[j] = sum_{k=0}^{n-1} Y_k e^{+2 pi i j k/n}, j < n, for even n and
+ * Hermitian Y given as Y[0..n/2] ({re, im}; the imaginary parts of Y_0 and
+ * Y_{n/2} ignored): FFTW's unnormalised c2r, without a planner (fft.c).
+ * Y is overwritten (as by FFTW's c2r); out must not overlap it. Returns 0,
+ * -1 for an odd n or one with a prime factor above 64, -2 out of memory. */
+int vbi_road_c2r(size_t n, double (*Y)[2], double *out);
+
 /* The n_fft samples z_j (m), j = 0..n_fft-1, of the line sum of
- * vbi_road_lines (same arguments, same lines) through one FFTW c2r
- * transform, into the caller's z[n_fft]. Allocates its own workspace and
- * plan and frees them before returning. VBI_ENOMEM if memory or the FFTW
- * plan is not had. */
+ * vbi_road_lines (same arguments, same lines) through one real inverse
+ * transform (vbi_road_c2r), into the caller's z[n_fft]. Allocates its own
+ * workspace and frees it before returning. VBI_ENOMEM if memory is not
+ * had. */
 vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double waviness,
                                const double band[2], uint64_t seed, double *z,
                                vbi_error *err);

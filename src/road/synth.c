@@ -8,7 +8,7 @@
  * 8608 users commonly take, e.g. Agostinacchio, Ciampa & Olita, "The
  * vibrations induced by surface irregularities in road pavements - a
  * Matlab approach", Eur. Transp. Res. Rev. 6, 2014), summed for all grid
- * points at once by one FFTW real inverse transform.
+ * points at once by one real inverse transform (vbi_road_c2r, fft.c).
  *
  * Why deterministic amplitudes rather than Rayleigh ones (A_k drawn with
  * the same E[A_k^2]): with deterministic A_k every realisation has, over
@@ -31,7 +31,6 @@
  * The exact integral over each cell clipped to the band makes the lines'
  * mean squares add up to integral_band Gd dn identically (to round-off).
  */
-#include <fftw3.h>
 #include <math.h>
 
 #include "common/alloc.h"
@@ -41,16 +40,6 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-/* FFTW's planner is not thread-safe (FFTW manual §5.4 "Thread safety": only
- * fftw_execute may be called concurrently), and studies build profiles from
- * several OpenMP threads, so every plan creation and destruction in
- * src/road/ holds one mutex (road_planner_lock). FFTW_ESTIMATE picks
- * the plan from n alone, without timing, and FFTW_NO_SIMD keeps it from
- * depending on the CPU's vector units or the arrays' alignment: the same n
- * gives the same arithmetic, hence the same bits, on every run, thread
- * count and (with the same FFTW build) every x86-64 machine. */
-#define VBI_FFTW_FLAGS (FFTW_ESTIMATE | FFTW_NO_SIMD)
 
 double vbi_road_psd_integral(double gd_n0, double waviness, double lo, double hi)
 {
@@ -138,28 +127,19 @@ vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double wav
     const size_t half = n_fft / 2;
     double *amp = vbi_malloc(half + 1, sizeof *amp);
     double *phase = vbi_malloc(half + 1, sizeof *phase);
-    fftw_complex *spec = vbi_malloc(half + 1, sizeof *spec);
-    fftw_plan plan = NULL;
+    double(*spec)[2] = vbi_malloc(half + 1, sizeof *spec);
 
     if (!amp || !phase || !spec) {
         st = vbi_error_set(err, VBI_ENOMEM,
                            "road: out of memory for a %zu-point roughness synthesis", n_fft);
         goto done;
     }
-    road_planner_lock();
-    plan = fftw_plan_dft_c2r_1d((int)n_fft, spec, z, VBI_FFTW_FLAGS);
-    road_planner_unlock();
-    if (!plan) {
-        st = vbi_error_set(err, VBI_ENOMEM, "road: FFTW could not plan a %zu-point transform",
-                           n_fft);
-        goto done;
-    }
 
     vbi_road_lines(n_fft, dx, gd_n0, waviness, band, seed, amp, phase);
 
-    /* FFTW's c2r computes, unnormalised, out[j] = sum_{k=0}^{n-1} Y_k
-     * e^{+2 pi i j k / n} with Y_{n-k} = conj(Y_k) implied (FFTW manual §4.8
-     * "What FFTW Really Computes", §4.8.3 "1d Real-data DFTs"), i.e.
+    /* The transform computes, unnormalised, out[j] = sum_{k=0}^{n-1} Y_k
+     * e^{+2 pi i j k / n} with Y_{n-k} = conj(Y_k) implied (as FFTW's c2r,
+     * FFTW manual §4.8.3 "1d Real-data DFTs"), i.e.
      *   out[j] = Y_0 + sum_{k=1}^{n/2-1} 2 Re(Y_k e^{2 pi i j k/n}) + Re(Y_{n/2}) (-1)^j.
      * For z_j = sum_k A_k cos(2 pi j k/n + phi_k) that needs
      *   Y_k = (A_k / 2) e^{i phi_k}  (0 < k < n/2),  Y_{n/2} = A_{n/2} cos(phi_{n/2}),
@@ -167,22 +147,25 @@ vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double wav
     spec[0][0] = 0.0;
     spec[0][1] = 0.0;
     for (size_t k = 1; k < half; k++) {
-        spec[k][0] = 0.5 * amp[k] * cos(phase[k]);
-        spec[k][1] = 0.5 * amp[k] * sin(phase[k]);
+        /* lines outside the band (most of them: band[1] is far below the
+         * Nyquist frequency) are zero without their cosine and sine */
+        spec[k][0] = amp[k] != 0.0 ? 0.5 * amp[k] * cos(phase[k]) : 0.0;
+        spec[k][1] = amp[k] != 0.0 ? 0.5 * amp[k] * sin(phase[k]) : 0.0;
     }
     spec[half][0] = amp[half] * cos(phase[half]);
     spec[half][1] = 0.0;
 
-    /* c2r overwrites its input (FFTW manual §4.3.2, FFTW_DESTROY_INPUT is
-     * the c2r default): spec is scratch from here on. */
-    fftw_execute(plan);
+    /* spec is scratch from here on (overwritten, as by FFTW's c2r) */
+    const int rc = vbi_road_c2r(n_fft, spec, z);
+    if (rc)
+        st = rc == -2 ? vbi_error_set(err, VBI_ENOMEM,
+                                      "road: out of memory for a %zu-point transform", n_fft)
+                      : vbi_error_set(err, VBI_EINVAL,
+                                      "road: no transform of %zu points (odd, or a prime "
+                                      "factor above 64)",
+                                      n_fft);
 
 done:
-    if (plan) {
-        road_planner_lock();
-        fftw_destroy_plan(plan);
-        road_planner_unlock();
-    }
     vbi_free(spec);
     vbi_free(phase);
     vbi_free(amp);

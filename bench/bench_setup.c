@@ -1,0 +1,124 @@
+/* Set-up of the seed case (configs/seed.json), everything before the first
+ * time step as `vbi run` does it: read and check the configuration, build
+ * the bridge model and its modes, synthesise the road, build the vehicles,
+ * operators and contacts (vbi_sim_create; the run's recorder adds only a
+ * few small arrays). Each repetition is a fresh process (this program run
+ * again with --child), so first-call costs count as they do for the
+ * command: FFTW's planner, page faults on first touch, lazy binding of
+ * library calls. Figures: thread CPU time (what a shared machine's load
+ * does not inflate), minimum over the processes, with the wall time and a
+ * breakdown by phase. */
+#include <unistd.h>
+
+#include "bench.h"
+#include "vbi/road.h"
+#include "vbi/sim.h"
+
+enum { PH_DOC, PH_MODEL, PH_ROAD, PH_SIM, PH_N };
+static const char *const phase_name[PH_N] = {"read and check configs/seed.json",
+                                             "bridge model and modes",
+                                             "road profile", "vehicles, operators, contacts"};
+
+static void fail(const vbi_error *e)
+{
+    fprintf(stderr, "bench: %s\n", e->msg);
+    exit(1);
+}
+
+/* One fresh process: "cpu wall" of the whole set-up (as vbi_run does it,
+ * model and road built inside), or with `phases` each phase in turn. */
+static int child(int phases)
+{
+    vbi_blas_single_thread(); /* as the command's main() does first */
+    vbi_error e;
+    double cpu[PH_N + 1], wall[PH_N + 1];
+    cpu[0] = bench_thread_cpu();
+    wall[0] = bench_now();
+    vbi_doc *d;
+    vbi_case c;
+    if (vbi_doc_load("configs/seed.json", &d, &e) || vbi_doc_to_case(d, &c, &e))
+        fail(&e);
+    vbi_model *m = NULL;
+    vbi_road *road = NULL;
+    vbi_sim *s = NULL;
+    if (phases) {
+        cpu[1] = bench_thread_cpu();
+        wall[1] = bench_now();
+        if (vbi_model_for_case(&c, 0, &m, &e))
+            fail(&e);
+        cpu[2] = bench_thread_cpu();
+        wall[2] = bench_now();
+        double x0, x1;
+        if (vbi_case_road_range(&c, &x0, &x1, &e) || vbi_road_create(&c.road, x0, x1, &road, &e))
+            fail(&e);
+        cpu[3] = bench_thread_cpu();
+        wall[3] = bench_now();
+    }
+    if (vbi_sim_create(&c, m, road, &s, &e))
+        fail(&e);
+    cpu[PH_N] = bench_thread_cpu();
+    wall[PH_N] = bench_now();
+    if (phases)
+        for (int p = 0; p < PH_N; p++)
+            printf("%.9f %.9f\n", cpu[p + 1] - cpu[p], wall[p + 1] - wall[p]);
+    else
+        printf("%.9f %.9f\n", cpu[PH_N] - cpu[0], wall[PH_N] - wall[0]);
+    vbi_sim_destroy(s);
+    vbi_road_destroy(road);
+    vbi_model_destroy(m);
+    vbi_case_free(&c);
+    vbi_doc_destroy(d);
+    return 0;
+}
+
+/* Run this program with `arg` and read `rows` pairs of numbers. */
+static void run_child(const char *self, const char *arg, int rows, double *cpu, double *wall)
+{
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "'%s' %s", self, arg);
+    FILE *p = popen(cmd, "r");
+    if (!p) {
+        perror("bench: popen");
+        exit(1);
+    }
+    for (int i = 0; i < rows; i++)
+        if (fscanf(p, "%lf %lf", &cpu[i], &wall[i]) != 2) {
+            fprintf(stderr, "bench: %s gave no figures\n", cmd);
+            exit(1);
+        }
+    if (pclose(p) != 0)
+        exit(1);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && !strcmp(argv[1], "--child"))
+        return child(0);
+    if (argc > 1 && !strcmp(argv[1], "--child-phases"))
+        return child(1);
+    enum { REPS = 25 };
+    double cpu[REPS], wall[REPS], pc[PH_N][REPS], pw[PH_N][REPS];
+    const double load = bench_load();
+    for (int r = 0; r < REPS; r++) {
+        run_child(argv[0], "--child", 1, &cpu[r], &wall[r]);
+        double c4[PH_N], w4[PH_N];
+        run_child(argv[0], "--child-phases", PH_N, c4, w4);
+        for (int p = 0; p < PH_N; p++) {
+            pc[p][r] = c4[p];
+            pw[p][r] = w4[p];
+        }
+    }
+    printf("Set-up of the seed case (80 DOFs, 10 modes, 100 m run-up), each in a fresh process, "
+           "%d processes (load %.2f)\n",
+           REPS, load);
+    const double cmed = bench_median(cpu, REPS), wmed = bench_median(wall, REPS);
+    printf("  whole set-up: thread CPU min %.3f ms (median %.3f), wall min %.3f ms (median %.3f)\n",
+           1e3 * cpu[0], 1e3 * cmed, 1e3 * wall[0], 1e3 * wmed);
+    for (int p = 0; p < PH_N; p++) {
+        const double m = bench_median(pc[p], REPS);
+        printf("    %-34s CPU min %.3f ms (median %.3f)\n", phase_name[p], 1e3 * pc[p][0], 1e3 * m);
+        (void)pw;
+    }
+    bench_figure("setup_seed_ms", 1e3 * cpu[0], "ms", "<=", 3.0);
+    return 0;
+}
