@@ -238,6 +238,63 @@ static void test_every_key_as_the_document_route(void)
         same_case(doc_b, &b[i], 1);
 }
 
+/* The derived fields by name, on top of the byte comparison above: a grid
+ * value of speed_kmh is the vehicle's speed in m/s, E gives EI = E I, a
+ * class gives its Gd(n0) drawn within the class from the seed, and a
+ * segment factor reaches the assembled elements' EI. */
+static void test_derived_fields(void)
+{
+    vbi_doc *doc = parse(doc_a);
+    CHECK(doc != NULL);
+    if (!doc)
+        return;
+    vbi_case *base = calloc(1, sizeof *base), *c = calloc(1, sizeof *c);
+    vbi_error e;
+    CHECK(base && c);
+    if (!base || !c || vbi_doc_to_case(doc, base, &e) != VBI_OK) {
+        CHECK(0);
+        free(base);
+        free(c);
+        vbi_doc_destroy(doc);
+        return;
+    }
+    const vbi_job_value v[] = {num("analysis.speed_kmh", 97.25), num("bridge.E", 2.1e11),
+                               str("road.class", "D"), num("bridge.segments.0.EI_factor", 1.62)};
+    CHECK_INT(vbi_case_copy(c, base, &e), VBI_OK);
+    CHECK_INT(vbi_case_apply(c, v, 4, doc, &e), VBI_OK);
+    CHECK_NEAR(c->vehicles[0].speed, 97.25 / 3.6, 0);
+    CHECK_NEAR(c->bridge.EI[0], 2.1e11 * 0.8, 0);
+    CHECK_NEAR(c->bridge.EI[1], 2.1e11 * 0.95, 0);
+    double gd;
+    CHECK_INT(vbi_road_class_gd_random('D', 11, &gd, &e), VBI_OK);
+    CHECK_NEAR(c->road.gd_n0, gd, 0);
+    CHECK_INT(c->road_class, 'D');
+    vbi_bridge *b = NULL;
+    CHECK_INT(vbi_bridge_create(&c->bridge, &b, &e), VBI_OK);
+    if (b) {
+        /* elements wholly inside the segment [3.5, 8.25] m of span 0 carry
+         * EI x factor, the others of span 0 EI: the same products, left to
+         * right, as the reader and the assembly form them, so exactly */
+        int inside = 0;
+        for (int k = 0; k < b->n_elements; k++) {
+            const double x0 = b->x_node[k], x1 = b->x_node[k + 1];
+            if (x0 >= 3.5 && x1 <= 8.25) {
+                inside++;
+                CHECK_NEAR(b->el_EI[k], 2.1e11 * 0.8 * 1.62, 0);
+            } else if (x1 <= 24.5) {
+                CHECK_NEAR(b->el_EI[k], 2.1e11 * 0.8, 0);
+            }
+        }
+        CHECK(inside >= 2);
+        vbi_bridge_destroy(b);
+    }
+    vbi_case_free(c);
+    vbi_case_free(base);
+    free(base);
+    free(c);
+    vbi_doc_destroy(doc);
+}
+
 /* Values that only make sense together, and a typical grid cell. */
 static void test_values_together(void)
 {
@@ -439,6 +496,7 @@ static void test_case_built_by_hand(void)
 int main(void)
 {
     RUN(test_every_key_as_the_document_route);
+    RUN(test_derived_fields);
     RUN(test_values_together);
     RUN(test_errors_as_the_document_route);
     RUN(test_keys_refused_at_set_up);
