@@ -604,6 +604,43 @@ static void test_segments_equal_sub_spans(void)
     vbi_bridge_destroy(b);
 }
 
+/* vbi_bridge_locate_near (the contacts' walk from the last element) finds
+ * what vbi_bridge_locate's bisection finds, field by field, from any start:
+ * on a two-span bridge with a segment (unequal elements), at every node
+ * exactly, just either side of it, inside elements, at both ends and off the
+ * bridge, for both sides and starts far left, far right, near and out of
+ * range. */
+static void test_locate_near(void)
+{
+    vbi_bridge_params p = uniform(2, 23.7, 17, 4.4e9, 2870);
+    p.n_segments = 1;
+    p.segments[0] = (vbi_segment){5.3, 7.45, 0.6, 1.1};
+    vbi_bridge *b;
+    CHECK_INT(vbi_bridge_create(&p, &b, NULL), VBI_OK);
+    const int starts[] = {-3, 0, 7, 20, 33, b->n_elements - 1, b->n_elements + 4};
+    int checked = 0;
+    for (int i = 0; i < b->n_nodes; i++)
+        for (int d = -2; d <= 3; d++) {
+            const double x = d == 3 ? b->x_node[i] + 0.37 * (i + 1 < b->n_nodes
+                                                                ? b->x_node[i + 1] - b->x_node[i]
+                                                                : 1.0)
+                                    : b->x_node[i] + d * 1e-9;
+            for (int side = -1; side <= 1; side += 2)
+                for (size_t k = 0; k < sizeof starts / sizeof *starts; k++) {
+                    vbi_locator a, c;
+                    memset(&a, 0, sizeof a);
+                    memset(&c, 0, sizeof c);
+                    const int ra = vbi_bridge_locate(b, x, side, &a);
+                    const int rc = vbi_bridge_locate_near(b, x, side, starts[k], &c);
+                    CHECK_INT(rc, ra);
+                    CHECK(!memcmp(&a, &c, sizeof a));
+                    checked += ra;
+                }
+        }
+    CHECK(checked > 1000);
+    vbi_bridge_destroy(b);
+}
+
 static void test_bad_segments(void)
 {
     vbi_bridge *b = NULL;
@@ -694,6 +731,7 @@ int main(void)
     RUN(test_modal_section_continuity);
     RUN(test_rayleigh);
     RUN(test_segments_equal_sub_spans);
+    RUN(test_locate_near);
     RUN(test_bad_segments);
     RUN(test_bad_params);
     RUN(test_allocation_failures);

@@ -121,6 +121,10 @@ typedef struct vbi_locator {
     double N[4], dN[4], d2N[4];
 } vbi_locator;
 int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc);
+/* The same, searching from element `near` (any value; the element found
+ * last for a point that moves a little each step, where the walk is a step
+ * or two instead of a bisection). The same result as vbi_bridge_locate. */
+int vbi_bridge_locate_near(const vbi_bridge *b, double x, int side, int near, vbi_locator *loc);
 
 /* A vertical point load (N, positive up) at x (m from the left abutment). */
 typedef struct vbi_point_load {
@@ -162,6 +166,22 @@ typedef struct vbi_section {
     double moment;     /* N m, sagging positive     */
     double shear;      /* N                         */
 } vbi_section;
+
+/* The fields of a section response, as bits: what a response site computes
+ * (vbi_sim_site_restrict) and what a recorder needs. The static ones are
+ * the same fields under the static axle loads. */
+enum {
+    VBI_SECTION_DEFLECTION = 1 << 0,
+    VBI_SECTION_SLOPE = 1 << 1,
+    VBI_SECTION_MOMENT = 1 << 2,
+    VBI_SECTION_SHEAR = 1 << 3,
+    VBI_SECTION_STATIC_DEFLECTION = 1 << 4,
+    VBI_SECTION_STATIC_SLOPE = 1 << 5,
+    VBI_SECTION_STATIC_MOMENT = 1 << 6,
+    VBI_SECTION_STATIC_SHEAR = 1 << 7,
+    VBI_SECTION_ACCELERATION = 1 << 8,
+    VBI_SECTION_ALL = (1 << 9) - 1
+};
 
 void vbi_element_section(const vbi_bridge *b, int element, const double d[4],
                          const double dv[4], const double da[4], const vbi_point_load *loads,

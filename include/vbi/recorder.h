@@ -50,6 +50,7 @@ typedef struct vbi_recorder_site {
     double x;
     int side;       /* -1 left of x, +1 right (shear)   */
     int is_support; /* only the shear is recorded there */
+    int fields;     /* VBI_SECTION_* bits the recorder reads from the views */
 } vbi_recorder_site;
 
 /* One step as the recorder sees it. */

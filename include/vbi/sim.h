@@ -118,6 +118,12 @@ vbi_status vbi_sim_add_support_site(vbi_sim *s, double x, int side, int *id, vbi
 void vbi_sim_site_response(vbi_sim *s, int id, vbi_section *dynamic, vbi_section *stat,
                            double *acceleration);
 
+/* Compute the responses of site `id` only for `fields` (VBI_SECTION_* bits,
+ * vbi/beam.h): the others then read NaN. A site starts with every field;
+ * the first call replaces that, later calls for the same id add to it (a
+ * section two callers share computes what either asks for). */
+void vbi_sim_site_restrict(vbi_sim *s, int id, int fields);
+
 /* Kinetic plus strain energy of the bridge (J). */
 double vbi_sim_bridge_energy(vbi_sim *s);
 

@@ -479,10 +479,26 @@ static int element_at(const vbi_bridge *b, double x, int side, double *s_out)
     return e;
 }
 
-int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc)
+/* element_at by a walk from element `near`: the same largest e with
+ * x_node[e] <= x (at most n_elements - 1), the same side rule. */
+static int element_near(const vbi_bridge *b, double x, int side, int near, double *s_out)
 {
-    double s;
-    const int e = element_at(b, x, side, &s);
+    if (!(x >= 0 && x <= b->length))
+        return -1;
+    const int last = b->n_elements - 1;
+    int e = near < 0 ? 0 : near > last ? last : near;
+    while (e < last && b->x_node[e + 1] <= x)
+        e++;
+    while (e > 0 && b->x_node[e] > x)
+        e--;
+    if (side < 0 && e > 0 && x == b->x_node[e])
+        e--;
+    *s_out = x - b->x_node[e];
+    return e;
+}
+
+static int locate_in(const vbi_bridge *b, int e, double s, vbi_locator *loc)
+{
     if (e < 0)
         return 0;
     loc->element = e;
@@ -492,6 +508,20 @@ int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc)
         loc->dofs[k] = b->dof[2 * e + k];
     vbi_beam_shape(loc->le, s, loc->N, loc->dN, loc->d2N);
     return 1;
+}
+
+int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc)
+{
+    double s = 0;
+    const int e = element_at(b, x, side, &s);
+    return locate_in(b, e, s, loc);
+}
+
+int vbi_bridge_locate_near(const vbi_bridge *b, double x, int side, int near, vbi_locator *loc)
+{
+    double s = 0;
+    const int e = element_near(b, x, side, near, &s);
+    return locate_in(b, e, s, loc);
 }
 
 void vbi_bridge_load_vector(const vbi_bridge *b, const vbi_point_load *loads, int n_loads,

@@ -245,10 +245,10 @@ static double col_smom(const vbi_section *d, const vbi_section *s, double a)
 }
 
 const post_point_column post_point_columns[] = {
-    {"deflection_m", col_defl},
-    {"moment_Nm", col_mom},
-    {"acceleration_m_s2", col_acc},
-    {"static_deflection_m", col_sdefl},
-    {"static_moment_Nm", col_smom},
+    {"deflection_m", col_defl, VBI_SECTION_DEFLECTION},
+    {"moment_Nm", col_mom, VBI_SECTION_MOMENT},
+    {"acceleration_m_s2", col_acc, VBI_SECTION_ACCELERATION},
+    {"static_deflection_m", col_sdefl, VBI_SECTION_STATIC_DEFLECTION},
+    {"static_moment_Nm", col_smom, VBI_SECTION_STATIC_MOMENT},
 };
 const int post_n_point_columns = (int)(sizeof post_point_columns / sizeof *post_point_columns);

@@ -26,6 +26,7 @@ extern const int post_n_scalars;
 typedef struct post_point_column {
     const char *name;     /* "deflection_m": column "daf_deflection_m", "deflection_m@x=12.5" */
     double (*get)(const vbi_section *dynamic, const vbi_section *stat, double acceleration);
+    int fields;           /* VBI_SECTION_* bits get reads */
 } post_point_column;
 
 extern const post_point_column post_point_columns[];

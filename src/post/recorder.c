@@ -65,16 +65,25 @@ static vbi_status make_sites(vbi_recorder *rec, vbi_error *err)
     rec->sites = vbi_calloc((size_t)(rec->np + 2 * ns), sizeof *rec->sites);
     if (!rec->sites)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
+    /* What the trackers read (track_point, the fatigue stress, the support
+     * shears) and, with histories, the registry's columns (history_row): the
+     * stepper computes nothing else at the sites. */
+    int pf = VBI_SECTION_DEFLECTION | VBI_SECTION_MOMENT | VBI_SECTION_ACCELERATION |
+             VBI_SECTION_STATIC_DEFLECTION | VBI_SECTION_STATIC_MOMENT;
+    const int sf = VBI_SECTION_SHEAR | VBI_SECTION_STATIC_SHEAR;
+    if (rec->p.histories)
+        for (int q = 0; q < post_n_point_columns; q++)
+            pf |= post_point_columns[q].fields;
     int n = 0;
-    rec->sites[n++] = (vbi_recorder_site){rec->p.daf_point, -1, 0};
+    rec->sites[n++] = (vbi_recorder_site){rec->p.daf_point, -1, 0, pf};
     for (int i = 0; i < rec->p.n_points; i++)
-        rec->sites[n++] = (vbi_recorder_site){rec->p.points[i], -1, 0};
+        rec->sites[n++] = (vbi_recorder_site){rec->p.points[i], -1, 0, pf};
     for (int j = 0; j <= ns; j++) {
         const double xs = b->x_node[b->support_node[j]];
         if (j > 0)
-            rec->sites[n++] = (vbi_recorder_site){xs, -1, 1};
+            rec->sites[n++] = (vbi_recorder_site){xs, -1, 1, sf};
         if (j < ns)
-            rec->sites[n++] = (vbi_recorder_site){xs, +1, 1};
+            rec->sites[n++] = (vbi_recorder_site){xs, +1, 1, sf};
     }
     rec->n_sites = n;
     return VBI_OK;
@@ -225,6 +234,13 @@ fail:
 
 /* ---- one step ---------------------------------------------------------------- */
 
+/* fmax and fmin of the step trackers, inline: libm's are calls (C99 NaN
+ * rules keep GCC from inlining them without -ffinite-math-only), some forty
+ * per step. The same values as glibc's x86-64 fmax/fmin (maxsd/minsd: the
+ * second operand on a tie, the other operand when one is NaN). */
+static inline double peak_max(double x, double y) { return (x > y || isnan(y)) ? x : y; }
+static inline double peak_min(double x, double y) { return (x < y || isnan(y)) ? x : y; }
+
 static void observe_contacts(vbi_recorder *rec, const vbi_step_view *v)
 {
     if (!v->vehicles_on)
@@ -232,9 +248,9 @@ static void observe_contacts(vbi_recorder *rec, const vbi_step_view *v)
     for (int i = 0; i < rec->p.n_contacts; i++) {
         const double f = v->contact_force[i];
         if (v->contact_on_bridge[i])
-            rec->fmax_bridge[i] = fmax(rec->fmax_bridge[i], f);
-        rec->fmax[i] = fmax(rec->fmax[i], f);
-        rec->fmin[i] = fmin(rec->fmin[i], f);
+            rec->fmax_bridge[i] = peak_max(rec->fmax_bridge[i], f);
+        rec->fmax[i] = peak_max(rec->fmax[i], f);
+        rec->fmin[i] = peak_min(rec->fmin[i], f);
         if (v->contact_lost[i])
             rec->loss[i]++;
     }
@@ -245,9 +261,9 @@ static void observe_contacts(vbi_recorder *rec, const vbi_step_view *v)
 static void track_signs(double *m, double v)
 {
     if (v > 0)
-        m[0] = fmax(m[0], v);
+        m[0] = peak_max(m[0], v);
     else if (v < 0)
-        m[1] = fmax(m[1], -v);
+        m[1] = peak_max(m[1], -v);
 }
 
 static void track_point(vbi_recorder *rec, tracker *T, const vbi_section *dyn,
@@ -259,14 +275,14 @@ static void track_point(vbi_recorder *rec, tracker *T, const vbi_section *dyn,
     track_signs(T->defl_s, -sta->deflection);
     track_signs(T->mom, dyn->moment);
     track_signs(T->mom_s, sta->moment);
-    T->mom_min = fmin(T->mom_min, dyn->moment);
-    T->acc_max = fmax(T->acc_max, fabs(acc));
+    T->mom_min = peak_min(T->mom_min, dyn->moment);
+    T->acc_max = peak_max(T->acc_max, fabs(acc));
     if (bp->has_section) {
         const double sb = -dyn->moment * bp->z_bottom / bp->section_I;
         const double stp = -dyn->moment * bp->z_top / bp->section_I;
-        T->sbot_max = fmax(T->sbot_max, sb);
-        T->sbot_min = fmin(T->sbot_min, sb);
-        T->stop_min = fmin(T->stop_min, stp);
+        T->sbot_max = peak_max(T->sbot_max, sb);
+        T->sbot_min = peak_min(T->sbot_min, sb);
+        T->stop_min = peak_min(T->stop_min, stp);
     }
 }
 
@@ -280,9 +296,9 @@ static int vehicle_on_bridge(const vbi_recorder *rec, const vbi_step_view *v, in
 
 static void track_body(vbi_recorder *rec, const vbi_step_view *v, int veh, double ab)
 {
-    rec->body_acc = fmax(rec->body_acc, fabs(ab));
+    rec->body_acc = peak_max(rec->body_acc, fabs(ab));
     if (vehicle_on_bridge(rec, v, veh))
-        rec->body_acc_bridge = fmax(rec->body_acc_bridge, fabs(ab));
+        rec->body_acc_bridge = peak_max(rec->body_acc_bridge, fabs(ab));
 }
 
 /* The vehicle body's bounce: each vehicle's heaviest body; without bodies
@@ -337,8 +353,8 @@ void vbi_recorder_observe(vbi_recorder *rec, const vbi_step_view *v)
     if (rec->dafhist)
         rec->dafhist[v->step] = -v->dynamic[0].moment * bp->z_bottom / bp->section_I;
     for (int p = rec->np; p < rec->n_sites; p++) {
-        rec->shear_max = fmax(rec->shear_max, fabs(v->dynamic[p].shear));
-        rec->shear_smax = fmax(rec->shear_smax, fabs(v->stat[p].shear));
+        rec->shear_max = peak_max(rec->shear_max, fabs(v->dynamic[p].shear));
+        rec->shear_smax = peak_max(rec->shear_smax, fabs(v->stat[p].shear));
     }
     observe_bodies(rec, v);
     if (rec->p.histories)

@@ -223,14 +223,19 @@ static void fem_site_row(vbi_sim *s, site *st, int r, int g)
 static void fem_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_section *sta,
                               double *acc)
 {
-    double ks[4], d[4], dv[4], da[4];
-    solve_site_flex(s, st, ks, NULL);
-    vbi_section_apply(s->b, &st->op, ks, NULL, NULL, s->sloads, s->n_on, sta);
+    double d[4], dv[4], da[4];
+    solve_site_loads(s, st, (st->fields >> 4) & 15, sta, NULL);
+    solve_section_unasked(sta, st->fields >> 4);
     vbi_bridge_gather(s->b, st->element, s->x, d);
     vbi_bridge_gather(s->b, st->element, s->xd, dv);
     vbi_bridge_gather(s->b, st->element, s->xdd, da);
-    *acc = st->N[0] * da[0] + st->N[1] * da[1] + st->N[2] * da[2] + st->N[3] * da[3];
+    *acc = st->fields & VBI_SECTION_ACCELERATION
+               ? st->N[0] * da[0] + st->N[1] * da[1] + st->N[2] * da[2] + st->N[3] * da[3]
+               : NAN;
+    /* the dynamic section from the element's own state: a handful of flops
+     * for every field at once */
     vbi_section_apply(s->b, &st->op, d, dv, da, s->loads, s->n_on, dyn);
+    solve_section_unasked(dyn, st->fields);
 }
 
 /* 1/2 v^T M v + 1/2 u^T K u */

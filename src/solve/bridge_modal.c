@@ -14,8 +14,14 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
     s->bdiag = vbi_malloc((size_t)s->k, sizeof(double));
     s->b2xw = vbi_malloc((size_t)s->k, sizeof(double));
     s->bw2 = vbi_malloc((size_t)s->k, sizeof(double));
-    if (!s->bdiag || !s->b2xw || !s->bw2)
+    const int nd = s->md->n_dofs;
+    s->phiT = vbi_malloc((size_t)nd * (size_t)s->k, sizeof(double));
+    if (!s->bdiag || !s->b2xw || !s->bw2 || !s->phiT)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the modal operator");
+    /* the modes DOF by DOF: a contact vector reads four rows of k in a row */
+    for (int j = 0; j < s->k; j++)
+        for (int g = 0; g < nd; g++)
+            s->phiT[(size_t)g * s->k + j] = s->md->phi[(size_t)j * nd + g];
     for (int j = 0; j < s->k; j++) {
         const double w = s->md->omega[j];
         /* phi^T C phi = alpha + beta w^2 = 2 xi w for Rayleigh damping */
@@ -43,20 +49,25 @@ static void modal_history(vbi_sim *s, const double *d, const double *v, const do
 static void modal_contact_vector(const vbi_sim *s, contact *c)
 {
     const vbi_locator *L = &c->loc;
-    const int nd = s->md->n_dofs;
-    for (int j = 0; j < s->k; j++) {
-        const double *phi = s->md->phi + (size_t)j * nd;
-        double w = 0, sl = 0;
-        for (int i = 0; i < 4; i++)
-            if (L->dofs[i] >= 0) {
-                w += L->N[i] * phi[L->dofs[i]];
-                sl += L->dN[i] * phi[L->dofs[i]];
-            }
+    const int k = s->k;
+    double *restrict h = c->h, *restrict dh = c->dh;
+    for (int j = 0; j < k; j++) {
         c->idx[j] = j;
-        c->h[j] = w;
-        c->dh[j] = sl;
+        h[j] = dh[j] = 0;
     }
-    c->m = s->k;
+    /* DOF by DOF, each adding to every mode in turn: per mode the same sum
+     * in the same order as mode by mode */
+    for (int i = 0; i < 4; i++) {
+        if (L->dofs[i] < 0)
+            continue;
+        const double *restrict row = s->phiT + (size_t)L->dofs[i] * k;
+        const double N = L->N[i], dN = L->dN[i];
+        for (int j = 0; j < k; j++) {
+            h[j] += N * row[j];
+            dh[j] += dN * row[j];
+        }
+    }
+    c->m = k;
 }
 
 static vbi_status modal_contacts_setup(vbi_sim *s, vbi_error *err)
@@ -138,37 +149,43 @@ static void modal_site_row(vbi_sim *s, site *st, int r, int g)
     }
 }
 
-/* The corrected path adds the static part K^{-1}F at the element (with the
- * loads' own terms); both add the modal rows dotted with the step's shared
- * vectors (qw, qd, qa). */
+static double dot_k(int k, const double *a, const double *b)
+{
+    double d = 0;
+    for (int j = 0; j < k; j++)
+        d += a[j] * b[j];
+    return d;
+}
+
+/* The fields the site asks for (st->fields): the corrected path adds the
+ * static part K^{-1}F at the section (solve_site_loads, with the loads' own
+ * terms); both add the modal rows dotted with the step's shared vectors (qw,
+ * qd, qa): the deflection and acceleration everywhere, the moment away from
+ * a support and the shear at one. The slope has no modal row (only the
+ * correction's). */
 static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_section *sta,
                                 double *acc)
 {
-    double ks[4], kd[4];
-    solve_site_flex(s, st, ks, s->static_correction ? kd : NULL);
-    vbi_section_apply(s->b, &st->op, ks, NULL, NULL, s->sloads, s->n_on, sta);
-    const int k = s->k;
-    if (s->static_correction)
-        vbi_section_apply(s->b, &st->op, kd, NULL, NULL, s->loads, s->n_on, dyn);
-    else
-        dyn->deflection = dyn->moment = dyn->shear = dyn->slope = 0;
+    const int f = st->fields, k = s->k, corr = s->static_correction;
+    const int load_fields = ((f >> 4) | (corr ? f : 0)) & 15;
+    dyn->deflection = dyn->moment = dyn->shear = dyn->slope = 0;
+    solve_site_loads(s, st, load_fields, sta, corr ? dyn : NULL);
     const double *rn = st->mrow, *rmk = rn + k, *rmm = rn + 2 * k, *rvk = rn + 3 * k,
                  *rvm = rn + 4 * k;
-    double w = 0, a = 0, mo = 0, sh = 0;
-    for (int j = 0; j < k; j++) {
-        w += rn[j] * s->qw[j];
-        a += rn[j] * s->xdd[j];
-    }
-    if (st->is_support)
+    if (f & VBI_SECTION_DEFLECTION)
+        dyn->deflection += dot_k(k, rn, s->qw);
+    *acc = f & VBI_SECTION_ACCELERATION ? dot_k(k, rn, s->xdd) : NAN;
+    double mo = 0, sh = 0;
+    if (st->is_support && (f & VBI_SECTION_SHEAR))
         for (int j = 0; j < k; j++)
             sh += rvk[j] * s->qd[j] + rvm[j] * s->qa[j];
-    else
+    if (!st->is_support && (f & VBI_SECTION_MOMENT))
         for (int j = 0; j < k; j++)
             mo += rmk[j] * s->qd[j] + rmm[j] * s->qa[j];
-    dyn->deflection += w;
     dyn->moment += mo;
     dyn->shear += sh;
-    *acc = a;
+    solve_section_unasked(dyn, f);
+    solve_section_unasked(sta, f >> 4);
 }
 
 /* 1/2 sum (qdot^2 + omega^2 q^2) */
@@ -185,6 +202,7 @@ static void modal_release(vbi_sim *s)
     vbi_free(s->bdiag);
     vbi_free(s->b2xw);
     vbi_free(s->bw2);
+    vbi_free(s->phiT);
 }
 
 const bridge_ops solve_bridge_modal = {

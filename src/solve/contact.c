@@ -92,7 +92,8 @@ vbi_status solve_contacts_locate(vbi_sim *s, double t, vbi_error *err)
         c->x = vbi_vehicle_axle_x(vp, mo.x, c->offset);
         c->velocity = mo.velocity;
         c->m = 0;
-        c->on_bridge = vbi_bridge_locate(s->b, c->x, +1, &c->loc);
+        /* the element under a wheel changes every few steps: walk from the last one */
+        c->on_bridge = vbi_bridge_locate_near(s->b, c->x, +1, c->loc.element, &c->loc);
         if (c->on_bridge)
             s->ops->contact_vector(s, c);
         vbi_status st = vbi_road_eval(s->road, c->x, &c->rho, &c->drho);
@@ -283,6 +284,7 @@ static int update_active_set(vbi_sim *s, int one_at_a_time)
         if (ci->dof < 0)
             continue;
         const double f = contact_force(s, ci, s->x);
+        ci->trial = f;
         const int want = f > 0;
         if (want == ci->active)
             continue;
@@ -302,6 +304,7 @@ static int update_active_set(vbi_sim *s, int one_at_a_time)
 vbi_status solve_contacts_settle(vbi_sim *s, int na, double t, vbi_error *err)
 {
     const int vehicles_on = s->step <= s->n_exit;
+    s->trial_valid = 0;
     for (int iter = 0;;) {
         if (solve_active(s, na, s->x) != VBI_OK)
             return vbi_error_set(err, VBI_ECONTACT,
@@ -309,8 +312,10 @@ vbi_status solve_contacts_settle(vbi_sim *s, int na, double t, vbi_error *err)
                                  s->step, t);
         if (!vehicles_on || s->linear_contact)
             return VBI_OK;
-        if (!update_active_set(s, iter >= VBI_CONTACT_MAX_ITER(s->nc) / 2))
+        if (!update_active_set(s, iter >= VBI_CONTACT_MAX_ITER(s->nc) / 2)) {
+            s->trial_valid = 1; /* the check's forces are those of the final state */
             return VBI_OK;
+        }
         na = 0;
         for (int i = 0; i < s->nc; i++)
             if (s->ct[i].dof >= 0 && s->ct[i].active)
@@ -334,8 +339,11 @@ void solve_contacts_forces(vbi_sim *s, int vehicles_on)
             ci->force = 0;
             continue;
         }
-        ci->force = ci->active ? contact_force(s, ci, s->x) : 0;
         if (s->linear_contact || ci->dof < 0)
             ci->force = contact_force(s, ci, s->x);
+        else if (s->trial_valid)
+            ci->force = ci->active ? ci->trial : 0;
+        else
+            ci->force = ci->active ? contact_force(s, ci, s->x) : 0;
     }
 }

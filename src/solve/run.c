@@ -112,6 +112,8 @@ static vbi_status make_recorder(vbi_sim *s, double fcut, vbi_recorder **rec, vie
     for (int p = 0; p < n && !st; p++)
         st = rs[p].is_support ? vbi_sim_add_support_site(s, rs[p].x, rs[p].side, &vw->ids[p], err)
                               : vbi_sim_add_site(s, rs[p].x, rs[p].side, &vw->ids[p], err);
+    for (int p = 0; p < n && !st; p++)
+        vbi_sim_site_restrict(s, vw->ids[p], rs[p].fields);
     return st;
 }
 

@@ -47,7 +47,7 @@ void vbi_sim_destroy(vbi_sim *s)
         vbi_free(vec[i]);
     if (s->sites)
         for (int i = 0; i < s->n_sites; i++) {
-            vbi_free(s->sites[i].flex);
+            vbi_free(s->sites[i].infl);
             vbi_free(s->sites[i].mrow);
         }
     vbi_free(s->sites);
@@ -466,18 +466,22 @@ static vbi_status add_site(vbi_sim *s, double x, int side, int is_support, int *
     st->side = side;
     st->is_support = is_support;
     st->step = -1;
+    st->fields = VBI_SECTION_ALL;
     st->element = loc.element;
     st->s = loc.s;
     memcpy(st->N, loc.N, sizeof st->N);
     vbi_section_prepare(s->b, loc.element, loc.s, side, &st->op);
     s->n_sites++; /* from here on destroy frees it */
     const int nfe = s->b->n_dofs; /* the flexibility rows live in FE DOFs on both paths */
-    st->flex = vbi_calloc(4 * (size_t)nfe, sizeof(double));
-    if (!st->flex)
+    st->infl = vbi_calloc(4 * (size_t)nfe, sizeof(double));
+    if (!st->infl)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     vbi_status e = s->ops->site_setup(s, st, err);
     if (e)
         return e;
+    /* K symmetric: row r of K^{-1} at the element's DOF g is K^{-1} e_g; the
+     * section operator's rows combine the four into the influence rows */
+    const double *op_row[4] = {st->op.N, st->op.dN, st->op.Mk, st->op.Vk};
     for (int r = 0; r < 4; r++) {
         const int g = loc.dofs[r];
         if (g < 0)
@@ -486,7 +490,12 @@ static vbi_status add_site(vbi_sim *s, double x, int side, int is_support, int *
         s->rhs[g] = 1;
         LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', nfe, s->b->kd, 1, s->b->K_chol, s->b->kd + 1,
                             s->rhs, nfe);
-        memcpy(st->flex + (size_t)r * nfe, s->rhs, sizeof(double) * (size_t)nfe);
+        for (int q = 0; q < 4; q++) {
+            double *row = st->infl + (size_t)q * nfe;
+            const double c = op_row[q][r];
+            for (int i = 0; i < nfe; i++)
+                row[i] += c * s->rhs[i];
+        }
         s->ops->site_row(s, st, r, g);
     }
     *id = s->n_sites - 1;
@@ -503,6 +512,17 @@ vbi_status vbi_sim_add_support_site(vbi_sim *s, double x, int side, int *id, vbi
     return add_site(s, x, side < 0 ? -1 : +1, 1, id, err);
 }
 
+void vbi_sim_site_restrict(vbi_sim *s, int id, int fields)
+{
+    site *st = &s->sites[id];
+    if (!st->restricted) {
+        st->restricted = 1;
+        st->fields = 0;
+    }
+    st->fields |= fields & VBI_SECTION_ALL;
+    st->step = -1; /* what is cached may lack a field now asked for */
+}
+
 void vbi_sim_site_response(vbi_sim *s, int id, vbi_section *dynamic, vbi_section *stat,
                            double *acceleration)
 {
@@ -516,7 +536,9 @@ void vbi_sim_site_response(vbi_sim *s, int id, vbi_section *dynamic, vbi_section
              * unloaded: every response is zero. */
             memset(&st->dyn, 0, sizeof st->dyn);
             memset(&st->sta, 0, sizeof st->sta);
-            st->acc = 0;
+            st->acc = st->fields & VBI_SECTION_ACCELERATION ? 0 : NAN;
+            solve_section_unasked(&st->dyn, st->fields);
+            solve_section_unasked(&st->sta, st->fields >> 4);
         }
     }
     if (dynamic)

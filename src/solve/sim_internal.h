@@ -9,6 +9,8 @@
 #ifndef VBI_SOLVE_SIM_INTERNAL_H
 #define VBI_SOLVE_SIM_INTERNAL_H
 
+#include <math.h>
+
 #include "solve/internal.h"
 #include "vbi/sim.h"
 
@@ -24,7 +26,14 @@ typedef struct site {
     int is_support;
     double N[4];
     vbi_section_op op;
-    double *flex;   /* 4 x n_dofs (FE), row i = K^{-1} e_{dof_i} (zero row if restrained) */
+    /* 4 x n_dofs (FE): the static deflection, slope, moment and shear at
+     * this section under a unit force at each FE DOF (the section operator's
+     * rows applied to the rows K^{-1} e_{dof_i} of the element's DOFs, zero
+     * for a restrained one): K^{-1} F at the section, for any loads F, is a
+     * dot product per field and load */
+    double *infl;
+    int fields;     /* VBI_SECTION_* bits computed */
+    int restricted; /* vbi_sim_site_restrict has been called */
     double *mrow;   /* modal: 5 x k rows, each mode's deflection (N), moment (Mk, Mm) and
                        shear (Vk, Vm) coefficients at this section: row . q */
     long step;      /* step of the cached response, -1 none */
@@ -57,6 +66,7 @@ typedef struct contact {
     double *colmem;
     int active;
     double force;     /* N, compression positive, 0 when airborne */
+    double trial;     /* N, the force of the settled state, from the last active-set check */
 } contact;
 
 /* The bridge representation behind one table (SQLite's sqlite3_io_methods,
@@ -113,6 +123,7 @@ struct vbi_sim {
     /* bridge operator */
     double *A0band, *Mchol;
     double *bdiag, *b2xw, *bw2;
+    double *phiT; /* modal: n_dofs x k, row g = the k modes' values at FE DOF g */
     /* vehicles */
     int n_veh;
     vbi_vehicle *veh[VBI_MAX_VEHICLES];
@@ -123,6 +134,7 @@ struct vbi_sim {
     int nc;
     contact *ct;
     int *act;         /* list of active contact indices */
+    int trial_valid;  /* the contacts' trial forces are those of s->x */
     double *cap, *capu;
     /* state */
     double *x, *xd, *xdd, *xn, *b0, *y, *w, *t1, *t2;
@@ -146,31 +158,74 @@ struct vbi_sim {
  * exactly zero and stay so, and the step need only move the vehicles. */
 static inline int solve_first_live(const vbi_sim *s) { return s->bridge_live ? 0 : s->nb; }
 
-/* K^{-1} F at the site element's DOFs for the on-bridge wheel loads, static
- * (ks) and, when kd is not NULL, dynamic (kd), in one pass over the
- * flexibility rows. Inline: both bridges call it per site and step. */
-static inline void solve_site_flex(const vbi_sim *s, const site *st, double ks[4],
-                                   double *kd)
+/* The static response at a site of the on-bridge wheel loads: their static
+ * loads into sta and, when dyn is not NULL, their dynamic loads into dyn,
+ * for the fields in `load_fields` (VBI_SECTION_DEFLECTION..SHEAR bits; the
+ * others are left as they are). Per load: the influence rows at its
+ * element's DOFs (Hermite-weighted) and, for a load in the site's own
+ * element, its fixed-end forces, its statics on the segment and its clamped
+ * bubble (vbi_section_apply of a unit load). Inline: both bridges call it
+ * per site and step. */
+static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_fields,
+                                    vbi_section *sta, vbi_section *dyn)
 {
     const int nfe = s->b->n_dofs;
-    for (int r = 0; r < 4; r++) {
-        const double *fl = st->flex + (size_t)r * nfe;
-        double us = 0, ud = 0;
-        for (int l = 0; l < s->n_on; l++) {
-            const vbi_locator *L = &s->ct[s->on[l]].loc;
+    double vs[4] = {0, 0, 0, 0}, vd[4] = {0, 0, 0, 0};
+    for (int l = 0; l < s->n_on; l++) {
+        const vbi_locator *L = &s->ct[s->on[l]].loc;
+        double g[4] = {0, 0, 0, 0};
+        if (L->element == st->element) {
+            vbi_located_load unit = s->sloads[l];
+            vbi_section own;
+            const double zero[4] = {0, 0, 0, 0};
+            unit.force = 1;
+            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &own);
+            g[0] = own.deflection;
+            g[1] = own.slope;
+            g[2] = own.moment;
+            g[3] = own.shear;
+        }
+        for (int q = 0; q < 4; q++) {
+            if (!(load_fields & (1 << q)))
+                continue;
+            const double *row = st->infl + (size_t)q * nfe;
             double f = 0;
             for (int i = 0; i < 4; i++)
                 if (L->dofs[i] >= 0)
-                    f += L->N[i] * fl[L->dofs[i]];
-            us += f * s->sloads[l].force;
-            ud += f * s->loads[l].force;
+                    f += L->N[i] * row[L->dofs[i]];
+            g[q] += f;
+            vs[q] += g[q] * s->sloads[l].force;
+            vd[q] += g[q] * s->loads[l].force;
         }
-        ks[r] = us;
-        if (kd)
-            kd[r] = ud;
     }
+    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
+    double *out_d[4] = {NULL, NULL, NULL, NULL};
+    if (dyn) {
+        out_d[0] = &dyn->deflection;
+        out_d[1] = &dyn->slope;
+        out_d[2] = &dyn->moment;
+        out_d[3] = &dyn->shear;
+    }
+    for (int q = 0; q < 4; q++)
+        if (load_fields & (1 << q)) {
+            *out_s[q] = vs[q];
+            if (dyn)
+                *out_d[q] = vd[q];
+        }
 }
 
+/* NaN in the fields of a response not in `fields` (bits 0..3 of one sign). */
+static inline void solve_section_unasked(vbi_section *v, int fields)
+{
+    if (!(fields & VBI_SECTION_DEFLECTION))
+        v->deflection = NAN;
+    if (!(fields & VBI_SECTION_SLOPE))
+        v->slope = NAN;
+    if (!(fields & VBI_SECTION_MOMENT))
+        v->moment = NAN;
+    if (!(fields & VBI_SECTION_SHEAR))
+        v->shear = NAN;
+}
 
 /* Time (s) at which the last axle of the last vehicle leaves a bridge of
  * length L (sim.c). */
