@@ -36,7 +36,7 @@ static double study_time(vbi_doc *d, const vbi_job *jobs, long nj, int threads, 
         exit(1);
     }
     vbi_jobs_config cfg = {&src, jobs, nj,      (const char(*)[VBI_OUTPUT_NAME_SIZE])names, 2,
-                           NULL, NULL, NULL, threads, NULL, NULL};
+                           NULL, NULL, NULL, threads, NULL, NULL, NULL, NULL};
     const double t0 = bench_now();
     if (vbi_jobs_run(&cfg, res, &e)) {
         fprintf(stderr, "bench: %s\n", e.msg);

@@ -1103,7 +1103,7 @@ static void arpack_models_in_parallel(void)
     vbi_case_source src;
     CHECK_INT(vbi_doc_case_source(doc, &base, &src, &err), VBI_OK);
     vbi_jobs_config cfg = {&src, jobs, NJ,   (const char(*)[VBI_OUTPUT_NAME_SIZE])names, 1,
-                           NULL, NULL, NULL, 1, NULL, NULL};
+                           NULL, NULL, NULL, 1, NULL, NULL, NULL, NULL};
     CHECK_INT(vbi_jobs_run(&cfg, r1, &err), VBI_OK);
     cfg.threads = 2;
     CHECK_INT(vbi_jobs_run(&cfg, r2, &err), VBI_OK);

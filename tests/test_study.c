@@ -1043,7 +1043,7 @@ static void test_log_write_error(void)
     vbi_job_init(&jobs[1]);
     char out[1][VBI_OUTPUT_NAME_SIZE] = {"deflection.daf"};
     vbi_jobs_config cfg = {&src, jobs, 2, (const char(*)[VBI_OUTPUT_NAME_SIZE])out, 1,
-                           NULL, NULL, NULL, 1, fail_done, &log};
+                           NULL, NULL, NULL, 1, fail_done, &log, NULL, NULL};
     CHECK_INT(vbi_jobs_run(&cfg, res, &err), VBI_EIO);
     CHECK_STR_CONTAINS(err.msg, "writing the result of job 0 failed: ");
     CHECK_STR_CONTAINS(err.msg, "wf/cases.csv");

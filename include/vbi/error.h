@@ -23,7 +23,9 @@ typedef enum vbi_status {
     VBI_EDIVERGED,   /* the time integration produced a non-finite state      */
     VBI_ECONTACT,    /* the contact active set did not settle within a step   */
     VBI_ELAPACK,     /* LAPACK reported an argument error (a bug of ours)     */
-    VBI_EIO          /* writing an output file failed                         */
+    VBI_EIO,         /* writing an output file failed                         */
+    VBI_INTERRUPTED  /* the caller's stop flag was raised: a run of many cases
+                        stopped at a case boundary (vbi/study.h), not a failure */
 } vbi_status;
 
 #define VBI_ERROR_MSG_SIZE 512

@@ -22,6 +22,7 @@
 #ifndef VBI_STUDY_H
 #define VBI_STUDY_H
 
+#include <signal.h>
 #include <stdint.h>
 
 #include "vbi/case.h"
@@ -142,12 +143,24 @@ typedef struct vbi_jobs_config {
     int threads;                      /* 0: OpenMP's default                    */
     vbi_job_done_fn done;
     void *user;
+    /* Cancellation, checked at each job boundary: once *stop is non-zero no
+     * job starts, the running ones finish (and are reported) and the run
+     * returns VBI_INTERRUPTED "interrupted after n of N cases" unless every
+     * job was already done. A signal handler of the caller may set it (the
+     * library installs none); read with volatile loads from any thread.
+     * NULL: never stops. */
+    const volatile sig_atomic_t *stop;
+    /* NULL, or set once the jobs have run (whatever the status) to the jobs
+     * whose outputs are in results: those skipped plus those run and
+     * reported; on VBI_INTERRUPTED, the n of the message. */
+    long *completed;
 } vbi_jobs_config;
 
 /* The OpenMP scheduler: run every job not skipped; results[job * n_outputs
  * + k] gets output k (skipped jobs' entries are left as they are). On
  * failure the first failing job's error (by index) is returned, with
- * "job N (PATH=VALUE, ...):" in front of its message. */
+ * "job N (PATH=VALUE, ...):" in front of its message; a failure outranks an
+ * interruption (cfg->stop). */
 vbi_status vbi_jobs_run(const vbi_jobs_config *cfg, double *results, vbi_error *err);
 
 /* A scheduler behind the job kernel. run() runs every job of cfg that is not
@@ -178,6 +191,15 @@ vbi_status vbi_jobs_run_one(const vbi_jobs_config *cfg, const vbi_model *model, 
 vbi_status vbi_jobs_report(const vbi_jobs_config *cfg, long j, const double *out,
                            vbi_error *err);
 
+/* Whether cfg->stop is raised (a scheduler asks before handing out a job). */
+int vbi_jobs_stop_requested(const vbi_jobs_config *cfg);
+
+/* How a scheduler ends a run once it has stopped handing out jobs, with
+ * `ran` jobs run and reported here (the skipped ones are added): stores the
+ * count in cfg->completed and returns VBI_OK when every job is done, else
+ * VBI_INTERRUPTED with "interrupted after n of N cases" in err. */
+vbi_status vbi_jobs_finish(const vbi_jobs_config *cfg, long ran, vbi_error *err);
+
 /* What the study and Sobol drivers need from their caller beyond the case. */
 typedef struct vbi_study_run_opts {
     int threads;                /* 0: OpenMP's default                         */
@@ -186,7 +208,12 @@ typedef struct vbi_study_run_opts {
     vbi_job_done_fn done;       /* each finished job (a log, progress); or NULL */
     void *user;
     const vbi_scheduler *scheduler; /* NULL: OpenMP (vbi_jobs_run)             */
+    const volatile sig_atomic_t *stop; /* cancellation, as vbi_jobs_config.stop */
+    long *completed;            /* as vbi_jobs_config.completed (may be NULL)   */
 } vbi_study_run_opts;
+/* On VBI_INTERRUPTED the drivers below return no result (it is freed, as on
+ * any error): the finished jobs are those the caller was told of through
+ * `done`, *completed of them in all. */
 
 /* ---- parametric studies ---------------------------------------------------- */
 
@@ -294,8 +321,14 @@ typedef struct vbi_scan_result {
     int n_critical;
     /* the relevant critical speeds within the scanned range, by relevance */
     vbi_critical_speed critical[512];
+    long resumed;     /* jobs taken from opts->skip                      */
     double time_s;
 } vbi_scan_result;
+
+/* The jobs of a scan: job = speed index * realizations + realisation, at
+ * speeds[s] (m/s) on road realisation i (roads[i] of the run). jobs has
+ * n_speeds * realizations entries. */
+void vbi_scan_jobs(const double *speeds, int n_speeds, int realizations, vbi_job *jobs);
 
 /* One run per speed (m/s, ascending) and realisation, sharing one
  * eigensolution and one road per realisation (covering the path at every

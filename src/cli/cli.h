@@ -2,6 +2,7 @@
 #ifndef VBI_CLI_H
 #define VBI_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 
 #include "vbi/config.h"
@@ -24,7 +25,7 @@ typedef struct cli_opts {
     long realizations;       /* scan --realizations            */
     const char *modes_range; /* converge --modes FROM:TO       */
     const char *column;      /* rainflow --column              */
-    int resume;              /* study, sobol --resume          */
+    int resume;              /* study, sobol, scan --resume    */
     int plot;                /* --plot: figures into --out DIR  */
     long threads;            /* --threads N (0 = OpenMP default) */
     const char *outputs[16]; /* scan --output NAME (repeatable)  */
@@ -44,6 +45,20 @@ int cli_finish_stdout(int rc);
 /* Silence cli_error and cli_usage_error (vbi-mpi's ranks other than 0:
  * rank 0 reports for all). */
 void cli_set_quiet(int on);
+int cli_is_quiet(void);
+
+/* Interrupts of scan, study and sobol (interrupt.c): arm installs handlers
+ * of SIGINT and SIGTERM that only set the flag (to the signal's number),
+ * disarm restores what was there. The flag goes to the library as the
+ * run's stop (vbi_study_run_opts.stop). */
+void cli_interrupt_arm(void);
+void cli_interrupt_disarm(void);
+volatile sig_atomic_t *cli_interrupt_flag(void);
+/* After VBI_INTERRUPTED: "interrupted after DONE of TOTAL cases; run the
+ * same command with --resume to finish" on stderr (with `logged` 0, i.e.
+ * no --out: that nothing can be resumed); the exit status, 128 + the
+ * signal (130 for SIGINT, 143 for SIGTERM). */
+int cli_interrupted(long done, long total, int logged);
 /* The error cli_error or cli_usage_error reported last (code 0: none). */
 const vbi_error *cli_last_error(void);
 

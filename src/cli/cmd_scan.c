@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/logged.h"
 #include "cli/plot.h"
 #include "cli/shared.h"
 #include "vbi/output.h"
@@ -18,22 +19,6 @@
 static const char *const scan_keys[N_OUT] = {
     "daf",       "moment_daf",       "shear_daf",         "deflection_max", "moment_max",
     "shear_max", "acceleration_max", "contact_force_max", "resonance_risk"};
-
-typedef struct progress {
-    long done, total;
-    double t0;
-} progress;
-
-static int on_done(void *user, long job, const double *outputs, vbi_error *err)
-{
-    (void)job;
-    (void)outputs;
-    (void)err;
-    progress *p = user;
-    p->done++;
-    cli_progress("scan", p->done, p->total, cli_now() - p->t0);
-    return 0;
-}
 
 int cli_parse_range(const char *s, double *from, double *to, double *step)
 {
@@ -106,8 +91,10 @@ static void print_table(const vbi_scan_report *r, int is_fem)
     const double *speeds = r->speeds, *shown = r->speeds_kmh;
     const double step = ns > 1 ? speeds[1] - speeds[0] : 0;
     const int extra = sr->primary >= N_OUT;
-    printf("vbi scan: %d speeds x %d road profile%s, %s, %.3g s\n\n", ns, nr, nr > 1 ? "s" : "",
-           is_fem ? "fem" : "modal", sr->time_s);
+    char note[80];
+    printf("vbi scan: %d speeds x %d road profile%s, %s%s, %.3g s\n\n", ns, nr,
+           nr > 1 ? "s" : "", is_fem ? "fem" : "modal",
+           cli_resumed_note(sr->resumed, (long)ns * nr, note, sizeof note), sr->time_s);
     printf("  speed (km/h)  DAF defl%s  DAF moment  DAF shear  defl (mm)  moment (kN m)%s\n",
            nr > 1 ? " (sd, P95)        " : "", extra ? "     primary" : "");
     for (int s = 0; s < ns; s++) {
@@ -154,8 +141,57 @@ static void print_table(const vbi_scan_report *r, int is_fem)
     }
 }
 
+/* The scan's log DIR/scan_cases.csv (under --out): job = speed index *
+ * realizations + realisation, the 9 standard outputs and the --output
+ * ones; the fingerprint covers what decides the results besides the
+ * configuration: the speeds as given, the realisations, the outputs. */
+static vbi_status open_scan_log(const cli_opts *o, const vbi_doc *doc, double from, double to,
+                                double step, const double *speeds, int ns, cli_logged *lg,
+                                vbi_error *err)
+{
+    const int nr = (int)o->realizations, no = N_OUT + o->n_outputs;
+    const long nj = (long)ns * nr;
+    if (!o->out || o->follower || no > VBI_MAX_OUTPUTS) {
+        /* no log (too many outputs: the run refuses them in its words) */
+        cli_opts quiet = *o;
+        quiet.out = NULL;
+        return cli_logged_open(&quiet, doc, "scan", NULL, NULL, NULL, 0, nj, NULL, 0, lg, err);
+    }
+    char extra[2048];
+    int n = snprintf(extra, sizeof extra, "scan %s %.17g:%.17g:%.17g realizations %d outputs",
+                     o->speeds_kmh ? "km/h" : "m/s", from, to, step, nr);
+    for (int k = 0; k < o->n_outputs && n > 0 && (size_t)n < sizeof extra; k++)
+        n += snprintf(extra + n, sizeof extra - (size_t)n, " %s", o->outputs[k]);
+    static char names[VBI_MAX_OUTPUTS][VBI_OUTPUT_NAME_SIZE];
+    for (int k = 0; k < no; k++)
+        snprintf(names[k], sizeof names[k], "%s",
+                 k < N_OUT ? vbi_scan_output_names[k] : o->outputs[k - N_OUT]);
+    /* the road seed of the configuration, for the log's seed column */
+    vbi_case c;
+    vbi_status st = vbi_doc_to_case(doc, &c, err);
+    if (st) {
+        memset(lg, 0, sizeof *lg);
+        vbi_doc_qualify_error(doc, err);
+        return st;
+    }
+    const uint64_t seed = c.road.seed;
+    vbi_case_free(&c);
+    vbi_job *jobs = malloc(sizeof *jobs * (size_t)(nj > 0 ? nj : 1));
+    if (!jobs) {
+        memset(lg, 0, sizeof *lg);
+        return vbi_error_set(err, VBI_ENOMEM, "out of memory");
+    }
+    vbi_scan_jobs(speeds, ns, nr, jobs);
+    st = cli_logged_open(o, doc, "scan", extra, "scan_cases.csv", jobs, seed, nj,
+                         (const char(*)[VBI_OUTPUT_NAME_SIZE])names, no, lg, err);
+    free(jobs);
+    return st;
+}
+
 int cmd_scan(const cli_opts *o)
 {
+    if (o->resume && !o->out)
+        return cli_usage_error("--resume needs --out DIR (where the scan's log is)");
     if (o->speeds_kmh && o->speeds)
         return cli_usage_error("give only one of --speeds-kmh and --speeds");
     if (!o->speeds_kmh && !o->speeds)
@@ -185,14 +221,22 @@ int cmd_scan(const cli_opts *o)
         vbi_doc_destroy(doc);
         return rc;
     }
-    progress pr = {0, (long)ns * o->realizations, cli_now()};
     vbi_scan_report r;
-    const vbi_study_run_opts ro = {(int)o->threads, NULL, NULL, o->follower ? NULL : on_done,
-                                   &pr, o->scheduler};
-    vbi_status st = vbi_scan_report_run(doc, from, to, step, o->speeds_kmh != NULL, opt,
-                                        (int)o->realizations, o->outputs, o->n_outputs, &ro,
-                                        &r, &err);
-    cli_progress_done();
+    cli_logged lg;
+    memset(&r, 0, sizeof r);
+    vbi_status st = open_scan_log(o, doc, from, to, step, probe, ns, &lg, &err);
+    if (!st) {
+        cli_interrupt_arm();
+        st = vbi_scan_report_run(doc, from, to, step, o->speeds_kmh != NULL, opt,
+                                 (int)o->realizations, o->outputs, o->n_outputs, &lg.opts, &r,
+                                 &err);
+    }
+    cli_logged_close(&lg);
+    if (st == VBI_INTERRUPTED) {
+        /* no scan.csv: the log holds the finished cases, --resume the rest */
+        vbi_doc_destroy(doc);
+        return cli_interrupted(lg.t.done, lg.t.total, o->out != NULL);
+    }
     if (st) {
         vbi_doc_destroy(doc);
         return cli_error(&err);

@@ -7,104 +7,14 @@
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/logged.h"
 #include "cli/plot.h"
 #include "vbi/config.h"
-#include "vbi/joblog.h"
 #include "vbi/output.h"
 #include "vbi/report.h"
 #include "vbi/sobol.h"
 #include "vbi/stats.h"
 #include "vbi/study.h"
-
-typedef struct tracker {
-    vbi_job_log log;
-    long done, total;
-    double t0;
-    const char *what;
-} tracker;
-
-static int on_done(void *user, long job, const double *outputs, vbi_error *err)
-{
-    tracker *t = user;
-    t->done++;
-    cli_progress(t->what, t->done, t->total, cli_now() - t->t0);
-    return vbi_job_log_append(&t->log, job, outputs, err) != VBI_OK;
-}
-
-/* The resumable log under --out: the jobs done before into skip[]/res[]
- * and the options for the library's run. */
-typedef struct logged {
-    tracker t;
-    unsigned char *skip;
-    double *res;
-    uint64_t *seeds; /* the road seed of each job, for the log */
-    vbi_study_run_opts opts;
-} logged;
-
-/* The road seed each job runs with, as vbi_job_case derives it: the case's
- * road.seed or a job's value for it, and for realisation i of a study
- * vbi_road_seed_for(seed, i). */
-static uint64_t *job_seeds(uint64_t base, const vbi_job *jobs, long nj)
-{
-    uint64_t *seeds = malloc(sizeof *seeds * (size_t)(nj > 0 ? nj : 1));
-    for (long j = 0; seeds && j < nj; j++) {
-        seeds[j] = base;
-        for (int k = 0; k < jobs[j].n_values; k++)
-            if (!strcmp(jobs[j].values[k].path, "road.seed") && !jobs[j].values[k].is_string)
-                seeds[j] = (uint64_t)jobs[j].values[k].number;
-        if (jobs[j].realization >= 0)
-            seeds[j] = vbi_road_seed_for(seeds[j], (uint64_t)jobs[j].realization);
-    }
-    return seeds;
-}
-
-static vbi_status open_logged(const cli_opts *o, const vbi_doc *doc, const char *what,
-                              const char *logname, const vbi_job *jobs, uint64_t base_seed,
-                              long nj, const char (*names)[VBI_OUTPUT_NAME_SIZE], int no,
-                              logged *lg, vbi_error *err)
-{
-    memset(lg, 0, sizeof *lg);
-    lg->t.what = what;
-    lg->t.t0 = cli_now();
-    lg->t.total = nj;
-    lg->skip = calloc((size_t)nj, 1);
-    lg->res = malloc(sizeof(double) * (size_t)(nj > 0 ? nj : 1) * (size_t)no);
-    if (!lg->skip || !lg->res)
-        return vbi_error_set(err, VBI_ENOMEM, "out of memory");
-    long resumed = 0;
-    /* under vbi-mpi rank 0 alone keeps the log (its followers only compute) */
-    if (o->out && !o->follower) {
-        /* The fingerprint covers the configuration after --set and the
-         * command, so a resume cannot mix two different studies. */
-        const char *ptr[VBI_MAX_OUTPUTS];
-        for (int k = 0; k < no; k++)
-            ptr[k] = names[k];
-        const uint64_t fp = vbi_doc_fingerprint(doc, what);
-        char comment[192];
-        cli_csv_provenance_line(comment, sizeof comment, doc);
-        lg->seeds = job_seeds(base_seed, jobs, nj);
-        if (!lg->seeds)
-            return vbi_error_set(err, VBI_ENOMEM, "out of memory");
-        vbi_status st = vbi_job_log_open_seeded(&lg->t.log, o->out, logname, fp, nj, no, ptr,
-                                                o->resume, lg->skip, lg->res, &resumed,
-                                                lg->seeds, comment, err);
-        if (st)
-            return st;
-    }
-    lg->t.done = resumed;
-    lg->opts = (vbi_study_run_opts){(int)o->threads, lg->skip,  lg->res,
-                                    o->follower ? NULL : on_done, &lg->t, o->scheduler};
-    return VBI_OK;
-}
-
-static void close_logged(logged *lg)
-{
-    cli_progress_done();
-    vbi_job_log_close(&lg->t.log);
-    free(lg->seeds);
-    free(lg->skip);
-    free(lg->res);
-}
 
 /* ---- study -------------------------------------------------------------------- */
 
@@ -155,8 +65,9 @@ static void study_table(const vbi_study_params *sp, const vbi_study_result *sr, 
     const int R = sr->realizations, no = sr->n_outputs;
     const vbi_job *jobs = sr->jobs;
     const vbi_summary *sum = sr->summary;
+    char note[80];
     printf("vbi study: %ld cells x %d road profile%s = %ld runs%s, %.3g s\n", cells, R,
-           R > 1 ? "s" : "", nj, resumed ? " (resumed)" : "", elapsed);
+           R > 1 ? "s" : "", nj, cli_resumed_note(resumed, nj, note, sizeof note), elapsed);
     printf("  mean (P95) per cell\n\n ");
     for (int a = 0; a < sp->n_axes; a++)
         printf(" %16s", sp->axes[a].path);
@@ -207,7 +118,7 @@ int cmd_study(const cli_opts *o)
     vbi_case_source src;
     vbi_study_result sr;
     memset(&sr, 0, sizeof sr);
-    logged lg;
+    cli_logged lg;
     memset(&lg, 0, sizeof lg);
     /* also validates the rest of the configuration before any run */
     vbi_status st = vbi_doc_case_source(doc, &base, &src, &err);
@@ -218,12 +129,21 @@ int cmd_study(const cli_opts *o)
     if ((st = vbi_study_jobs(&sp, &jobs, &nj, &cells, &err)))
         goto free_base;
     const double t0 = cli_now();
-    st = open_logged(o, doc, "study", "study_cases.csv", jobs, base.road.seed, nj,
-                     (const char(*)[VBI_OUTPUT_NAME_SIZE])sp.outputs, sp.n_outputs, &lg, &err);
+    st = cli_logged_open(o, doc, "study", "study", "study_cases.csv", jobs, base.road.seed, nj,
+                         (const char(*)[VBI_OUTPUT_NAME_SIZE])sp.outputs, sp.n_outputs, &lg,
+                         &err);
     free(jobs);
-    if (!st)
+    if (!st) {
+        cli_interrupt_arm();
         st = vbi_study_run(&src, &sp, &lg.opts, &sr, &err);
-    close_logged(&lg);
+    }
+    cli_logged_close(&lg);
+    if (st == VBI_INTERRUPTED) {
+        /* no summary: the log holds the finished cases, --resume the rest */
+        rc = cli_interrupted(lg.t.done, nj, o->out != NULL);
+        st = VBI_OK;
+        goto free_base;
+    }
     if (st) {
         vbi_doc_qualify_error(doc, &err);
         goto free_base;
@@ -283,10 +203,11 @@ static void sobol_table(const vbi_sobol_params *sp, const vbi_sobol_result *so, 
     const long N = sp->base_samples, nj = so->n_jobs, resumed = so->resumed;
     const int k = sp->n_params, no = sp->n_outputs;
     const vbi_sobol_indices *ind = so->indices;
+    char note[80];
     printf("vbi sobol: %d parameters, N = %ld base samples, %ld runs%s, %.3g s\n"
            "  first-order S1 and total-order ST with 95 %% bootstrap half-widths (%d "
            "resamples)\n",
-           k, N, nj, resumed ? " (resumed)" : "", elapsed, sp->bootstrap);
+           k, N, nj, cli_resumed_note(resumed, nj, note, sizeof note), elapsed, sp->bootstrap);
     for (int q = 0; q < no; q++) {
         printf("\n  %s (mean %.5g, variance %.4g)\n", sp->outputs[q], ind[q].mean,
                ind[q].variance);
@@ -320,7 +241,7 @@ int cmd_sobol(const cli_opts *o)
     vbi_case_source src;
     vbi_sobol_result so;
     memset(&so, 0, sizeof so);
-    logged lg;
+    cli_logged lg;
     memset(&lg, 0, sizeof lg);
     vbi_status st = vbi_doc_case_source(doc, &base, &src, &err);
     if (st)
@@ -330,12 +251,21 @@ int cmd_sobol(const cli_opts *o)
     if ((st = vbi_sobol_jobs(&sp, &jobs, &nj, &err)))
         goto free_base;
     const double t0 = cli_now();
-    st = open_logged(o, doc, "sobol", "sobol_cases.csv", jobs, base.road.seed, nj,
-                     (const char(*)[VBI_OUTPUT_NAME_SIZE])sp.outputs, sp.n_outputs, &lg, &err);
+    st = cli_logged_open(o, doc, "sobol", "sobol", "sobol_cases.csv", jobs, base.road.seed, nj,
+                         (const char(*)[VBI_OUTPUT_NAME_SIZE])sp.outputs, sp.n_outputs, &lg,
+                         &err);
     free(jobs);
-    if (!st)
+    if (!st) {
+        cli_interrupt_arm();
         st = vbi_sobol_run(&src, &sp, &lg.opts, &so, &err);
-    close_logged(&lg);
+    }
+    cli_logged_close(&lg);
+    if (st == VBI_INTERRUPTED) {
+        /* no indices: the log holds the finished cases, --resume the rest */
+        rc = cli_interrupted(lg.t.done, nj, o->out != NULL);
+        st = VBI_OK;
+        goto free_base;
+    }
     if (st) {
         vbi_doc_qualify_error(doc, &err);
         goto free_base;

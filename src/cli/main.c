@@ -26,9 +26,10 @@ static const struct {
     {"modes", cmd_modes, "--set --json --out --plot --count", "vbi modes CONFIG [--count N] [--set PATH=VALUE]... [--json] [--out DIR [--plot]]",
      "Natural frequencies, periods and Rayleigh damping ratios of the bridge; with --out,\n"
      "the mass-normalised mode shapes as CSV."},
-    {"scan", cmd_scan, "--set --json --out --plot --speeds-kmh --speeds --realizations --threads --output",
+    {"scan", cmd_scan, "--set --json --out --plot --resume --speeds-kmh --speeds --realizations --threads --output",
      "vbi scan CONFIG (--speeds-kmh FROM:TO:STEP | --speeds FROM:TO:STEP) [--realizations N]\n"
-     "         [--output NAME]... [--set PATH=VALUE]... [--json] [--out DIR [--plot]] [--threads N]",
+     "         [--output NAME]... [--set PATH=VALUE]... [--json] [--out DIR [--plot]] [--resume]\n"
+     "         [--threads N]",
      "One run per speed: DAF curves, the worst speed, the peaks with the critical speed\n"
      "that explains each, and the relevant critical speeds ranked. --output NAME adds a\n"
      "result name (the first is the one peaks are found on)."},
@@ -75,6 +76,8 @@ static int quiet;
 static vbi_error last_error;
 
 void cli_set_quiet(int on) { quiet = on; }
+
+int cli_is_quiet(void) { return quiet; }
 
 const vbi_error *cli_last_error(void) { return &last_error; }
 

@@ -98,6 +98,7 @@ const char *vbi_status_name(vbi_status code)
     case VBI_ECONTACT: return "ECONTACT";
     case VBI_ELAPACK: return "ELAPACK";
     case VBI_EIO: return "EIO";
+    case VBI_INTERRUPTED: return "INTERRUPTED";
     }
     return "EUNKNOWN";
 }

@@ -51,7 +51,7 @@ static vbi_status more_realizations(const vbi_doc *doc, int n, int threads, doub
         }
         static const char names[2][VBI_OUTPUT_NAME_SIZE] = {"deflection.daf", "moment.daf"};
         vbi_jobs_config cfg = {&src, jobs, nj,   names, 2,   NULL,
-                               NULL, NULL, threads, NULL, NULL};
+                               NULL, NULL, threads, NULL, NULL, NULL, NULL};
         st = vbi_jobs_run(&cfg, res, err);
         for (long j = 0; j < nj && !st; j++) {
             defl[j + 1] = res[2 * j];

@@ -43,7 +43,7 @@ vbi_status vbi_scan_report_make(const vbi_doc *doc, double from, double to, doub
                                 vbi_job_done_fn done, void *user, vbi_scan_report *out,
                                 vbi_error *err)
 {
-    const vbi_study_run_opts opts = {threads, NULL, NULL, done, user, NULL};
+    const vbi_study_run_opts opts = {threads, NULL, NULL, done, user, NULL, NULL, NULL};
     return vbi_scan_report_run(doc, from, to, step, kmh, range_name, realizations, outputs,
                                n_outputs, &opts, out, err);
 }
@@ -206,6 +206,7 @@ void vbi_scan_write_document(vbi_jw *w, const vbi_doc *doc, const vbi_scan_repor
     for (int i = 0; i < r->scan.n_critical; i++)
         write_critical(w, NULL, &r->scan.critical[i]);
     vbi_jw_end(w);
+    vbi_jw_int(w, "resumed", r->scan.resumed);
     vbi_jw_number(w, "time_s", r->scan.time_s);
     vbi_doc_write_provenance(doc, w); /* "input" and "version" */
     vbi_jw_end(w);

@@ -136,7 +136,7 @@ vbi_status vbi_study_document(const vbi_doc *doc, int threads, char **json, vbi_
     /* also validates the rest of the configuration before any run */
     if ((st = vbi_doc_case_source(doc, &base, &src, err)))
         goto done;
-    const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL};
+    const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
     st = vbi_study_run(&src, &sp, &opts, &sr, err);
     if (st) {
         vbi_doc_qualify_error(doc, err);
@@ -171,7 +171,7 @@ vbi_status vbi_sobol_document(const vbi_doc *doc, int threads, char **json, vbi_
     memset(&so, 0, sizeof so);
     if ((st = vbi_doc_case_source(doc, &base, &src, err)))
         goto done;
-    const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL};
+    const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
     st = vbi_sobol_run(&src, &sp, &opts, &so, err);
     if (st) {
         vbi_doc_qualify_error(doc, err);

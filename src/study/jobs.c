@@ -135,10 +135,30 @@ vbi_status vbi_jobs_report(const vbi_jobs_config *cfg, long j, const double *out
     return e.code;
 }
 
-/* One job of the schedule: run it, store its outputs, report it. Returns
- * non-zero to stop the run. Called inside the parallel loop. */
+int vbi_jobs_stop_requested(const vbi_jobs_config *cfg)
+{
+    return cfg->stop && *cfg->stop != 0;
+}
+
+vbi_status vbi_jobs_finish(const vbi_jobs_config *cfg, long ran, vbi_error *err)
+{
+    long n = ran;
+    if (cfg->skip)
+        for (long j = 0; j < cfg->n_jobs; j++)
+            n += cfg->skip[j] != 0;
+    if (cfg->completed)
+        *cfg->completed = n;
+    if (n >= cfg->n_jobs)
+        return VBI_OK;
+    return vbi_error_set(err, VBI_INTERRUPTED, "interrupted after %ld of %ld cases", n,
+                         cfg->n_jobs);
+}
+
+/* One job of the schedule: run it, store its outputs, report it (*ran
+ * counts the reported ones). Returns non-zero to stop the run. Called
+ * inside the parallel loop. */
 static int schedule_one(const vbi_jobs_config *cfg, const vbi_model *model, long j,
-                        double *results, failure *fail)
+                        double *results, failure *fail, long *ran)
 {
     const int no = cfg->n_outputs;
     vbi_error e;
@@ -157,18 +177,22 @@ static int schedule_one(const vbi_jobs_config *cfg, const vbi_model *model, long
         if (s) {
             record_failure(fail, j, &e);
             stop = 1;
+        } else {
+            (*ran)++;
         }
     }
     return stop;
 }
 
-/* The OpenMP schedule: dynamic, one job at a time. */
+/* The OpenMP schedule: dynamic, one job at a time; a raised cfg->stop is
+ * seen before each job starts (the loop then runs out without work). */
 static vbi_status omp_schedule(const vbi_jobs_config *cfg, const vbi_model *model,
                                double *results, vbi_error *err)
 {
     const long n = cfg->n_jobs;
     failure fail = {-1, {0, ""}};
     int stop = 0;
+    long ran = 0;
 #ifdef _OPENMP
     const int threads = cfg->threads > 0 ? cfg->threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -179,9 +203,9 @@ static vbi_status omp_schedule(const vbi_jobs_config *cfg, const vbi_model *mode
 #pragma omp atomic read
 #endif
         halt = stop;
-        if (halt || (cfg->skip && cfg->skip[j]))
+        if (halt || (cfg->skip && cfg->skip[j]) || vbi_jobs_stop_requested(cfg))
             continue;
-        if (schedule_one(cfg, model, j, results, &fail)) {
+        if (schedule_one(cfg, model, j, results, &fail, &ran)) {
 #ifdef _OPENMP
 #pragma omp atomic write
 #endif
@@ -189,11 +213,12 @@ static vbi_status omp_schedule(const vbi_jobs_config *cfg, const vbi_model *mode
         }
     }
     if (fail.job >= 0) {
+        vbi_jobs_finish(cfg, ran, NULL); /* the count only */
         if (err)
             *err = fail.err;
         return fail.err.code ? fail.err.code : VBI_EINVAL;
     }
-    return VBI_OK;
+    return vbi_jobs_finish(cfg, ran, err);
 }
 
 vbi_status vbi_jobs_run(const vbi_jobs_config *cfg, double *results, vbi_error *err)

@@ -226,14 +226,30 @@ static vbi_status check_extra(const vbi_case *cp, const char *const *extra, int 
     return VBI_OK;
 }
 
-/* Jobs done before (a resume) keep their outputs. */
-static void keep_done(const vbi_study_run_opts *opts, long nj, int no, double *res)
+/* Jobs done before (a resume) keep their outputs; how many. */
+static long keep_done(const vbi_study_run_opts *opts, long nj, int no, double *res)
 {
+    long n = 0;
     if (!opts->skip)
-        return;
+        return 0;
     for (long j = 0; j < nj; j++)
-        if (opts->skip[j])
+        if (opts->skip[j]) {
             memcpy(res + j * no, opts->done_results + j * no, sizeof(double) * (size_t)no);
+            n++;
+        }
+    return n;
+}
+
+void vbi_scan_jobs(const double *speeds, int ns, int nr, vbi_job *jobs)
+{
+    for (int s = 0; s < ns; s++)
+        for (int i = 0; i < nr; i++) {
+            vbi_job *j = &jobs[(long)s * nr + i];
+            vbi_job_init(j);
+            j->speed = speeds[s];
+            j->realization = i;
+            j->road = i;
+        }
 }
 
 vbi_status vbi_scan(const vbi_case_source *src, const double *speeds, int ns, int nr,
@@ -248,7 +264,7 @@ vbi_status vbi_scan_outputs(const vbi_case_source *src, const double *speeds, in
                             const char *extra_name, vbi_job_done_fn done, void *user,
                             vbi_scan_result *out, vbi_error *err)
 {
-    const vbi_study_run_opts opts = {threads, NULL, NULL, done, user, NULL};
+    const vbi_study_run_opts opts = {threads, NULL, NULL, done, user, NULL, NULL, NULL};
     return vbi_scan_run(src, speeds, ns, nr, extra, n_extra, extra_name, &opts, out, err);
 }
 
@@ -256,7 +272,7 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
                         const char *const *extra, int n_extra, const char *extra_name,
                         const vbi_study_run_opts *opts, vbi_scan_result *out, vbi_error *err)
 {
-    static const vbi_study_run_opts defaults = {0, NULL, NULL, NULL, NULL, NULL};
+    static const vbi_study_run_opts defaults = {0, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
     if (!opts)
         opts = &defaults;
     memset(out, 0, sizeof *out);
@@ -308,18 +324,11 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
         st = scan_road(src, speeds, ns, i, &roads[i], err);
     if (st)
         goto done;
-    for (int s = 0; s < ns; s++)
-        for (int i = 0; i < nr; i++) {
-            vbi_job *j = &jobs[(long)s * nr + i];
-            vbi_job_init(j);
-            j->speed = speeds[s];
-            j->realization = i;
-            j->road = i;
-        }
-    keep_done(opts, nj, no, res);
+    vbi_scan_jobs(speeds, ns, nr, jobs);
+    const long resumed = keep_done(opts, nj, no, res);
     vbi_jobs_config cfg = {src,  jobs,  nj,  (const char(*)[VBI_OUTPUT_NAME_SIZE])out->output_names,
                            no, opts->skip, (const vbi_road *const *)roads, model,
-                           opts->threads, opts->done, opts->user};
+                           opts->threads, opts->done, opts->user, opts->stop, opts->completed};
     st = vbi_jobs_schedule(&cfg, opts->scheduler, res, err);
     if (st)
         goto done;
@@ -346,6 +355,7 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
     if (st)
         goto done;
     find_peaks(out);
+    out->resumed = resumed;
     out->time_s = omp_get_wtime() - t_start;
 done:
     if (roads)

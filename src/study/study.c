@@ -101,7 +101,9 @@ static vbi_status run_jobs(const vbi_case_source *src, const vbi_job *jobs, long
                                  NULL,
                                  opts ? opts->threads : 0,
                                  opts ? opts->done : NULL,
-                                 opts ? opts->user : NULL};
+                                 opts ? opts->user : NULL,
+                                 opts ? opts->stop : NULL,
+                                 opts ? opts->completed : NULL};
     return vbi_jobs_schedule(&cfg, opts ? opts->scheduler : NULL, res, err);
 }
 
