@@ -381,6 +381,143 @@ static void test_killed_run_resumes(void)
     CHECK(same_dirs(ref, dir) == 3);
 }
 
+/* ---- an interrupted run ------------------------------------------------------ */
+
+/* Start `cmd` (a shell command line, exec'ed) in its own process group;
+ * its pid. */
+static pid_t start_group(const char *cmd)
+{
+    const pid_t pid = fork();
+    if (pid == 0) {
+        setpgid(0, 0); /* nothing else gets the signals */
+        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+        _exit(127);
+    }
+    return pid;
+}
+
+/* Wait until `log` has a row while pid runs (at most 2 minutes); whether it
+ * still runs. */
+static int wait_first_row(pid_t pid, const char *log, int *status)
+{
+    const struct timespec pause = {0, 2000000}; /* 2 ms */
+    for (long i = 0; i < 60000; i++) {
+        if (waitpid(pid, status, WNOHANG) == pid)
+            return 0;
+        if (log_rows(log) >= 1)
+            return 1;
+        nanosleep(&pause, NULL);
+    }
+    return 1;
+}
+
+/* Wait for pid at most 2 minutes, then kill it and the ranks. */
+static void wait_end(pid_t pid, int *status, const pid_t *ranks, int nr)
+{
+    const struct timespec pause = {0, 5000000};
+    for (long i = 0; i < 24000; i++) {
+        if (waitpid(pid, status, WNOHANG) == pid)
+            return;
+        nanosleep(&pause, NULL);
+    }
+    fprintf(stderr, "vbi-mpi did not end within 2 minutes of the signal\n");
+    for (int i = 0; i < nr; i++)
+        kill(ranks[i], SIGKILL);
+    kill(pid, SIGKILL);
+    waitpid(pid, status, 0);
+}
+
+/* The interrupted run's stderr: the one line of rank 0, its count equal to
+ * the log's rows; the count. */
+static long check_interrupted_line(const char *errp, const char *log)
+{
+    CHECK(slurp(errp, err_buf, sizeof err_buf) >= 0);
+    int lines = 0;
+    long n = -1, total = -1;
+    for (const char *p = err_buf; (p = strstr(p, "interrupted after ")); p++)
+        if (p == err_buf || p[-1] == '\n') {
+            lines++;
+            CHECK_INT(sscanf(p, "interrupted after %ld of %ld cases", &n, &total), 2);
+            char want[200];
+            snprintf(want, sizeof want,
+                     "interrupted after %ld of %ld cases; run the same command with --resume "
+                     "to finish\n",
+                     n, total);
+            CHECK(!strncmp(p, want, strlen(want)));
+        }
+    CHECK_INT(lines, 1);
+    if (lines != 1)
+        fprintf(stderr, "stderr of the interrupted run: %s\n", err_buf);
+    CHECK_INT(total, STUDY_NJ);
+    CHECK(n >= 1 && n < STUDY_NJ);
+    CHECK_INT(log_rows(log), n);
+    return n;
+}
+
+/* The interrupted directory resumed on two ranks: every logged case reused,
+ * the files of one uninterrupted thread (kill_ref, made above). */
+static void check_resumes(const char *sets, const char *dir, long n)
+{
+    CHECK_INT(sh("%s -np 2 %s study %s %s --threads 1 --resume --json --out %s", mpirun,
+                 vbi_mpi(), study_cfg, sets, dir),
+              0);
+    char want[64];
+    snprintf(want, sizeof want, "\"resumed\": %ld,", n);
+    CHECK_STR_CONTAINS(out_buf, want);
+    char ref[400];
+    snprintf(ref, sizeof ref, "%s/kill_ref", tmp);
+    CHECK(same_dirs(ref, dir) == 3);
+}
+
+/* SIGTERM to every rank, as a batch system stops a job (scancel, a time
+ * limit): rank 0 hands out no more cases, the running ones finish, rank 0
+ * prints the line, every rank exits 143 and so does mpirun. Then SIGINT to
+ * mpirun, as Ctrl-C at a terminal: Open MPI 4's mpirun waits
+ * odls_base_sigkill_timeout (1 s), sends the ranks SIGTERM, SIGKILL after as
+ * long again, and exits 1 itself; the ranks stop the same way (a case here
+ * takes tens of milliseconds, well within that second). Both resume to the
+ * uninterrupted files. */
+static void test_interrupted_run(void)
+{
+    static const char sets[] =
+        "--set analysis.dt=0.0005 --set road.approach_length=100 --set analysis.free_vibration=1";
+    const char *const how[2] = {"ranks", "mpirun"};
+    for (int k = 0; k < 2; k++) {
+        char dir[300], log[400], errp[300], cmd[2048];
+        snprintf(dir, sizeof dir, "%s/int_%s", tmp, how[k]);
+        snprintf(log, sizeof log, "%s/study_cases.csv", dir);
+        snprintf(errp, sizeof errp, "%s/int_%s.err", tmp, how[k]);
+        /* mpirun itself (no timeout in front) gets the signal of k = 1 */
+        snprintf(cmd, sizeof cmd,
+                 "exec %s %s--oversubscribe -np 2 %s study "
+                 "%s %s --threads 1 --out %s >/dev/null 2>%s",
+                 "mpirun", geteuid() == 0 ? "--allow-run-as-root " : "", vbi_mpi(), study_cfg,
+                 sets, dir, errp);
+        const pid_t pid = start_group(cmd);
+        CHECK(pid > 0);
+        if (pid <= 0)
+            return;
+        int status = 0;
+        const int running = wait_first_row(pid, log, &status);
+        CHECK(running);
+        pid_t ranks[16];
+        const int nr = running ? ranks_below(pid, ranks, 16) : 0;
+        CHECK_INT(nr, 2);
+        if (k == 0)
+            for (int i = 0; i < nr; i++)
+                kill(ranks[i], SIGTERM);
+        else if (running)
+            kill(pid, SIGINT);
+        if (running)
+            wait_end(pid, &status, ranks, nr);
+        CHECK(WIFEXITED(status));
+        CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, k == 0 ? 143 : 1);
+        const long n = check_interrupted_line(errp, log);
+        if (n >= 1)
+            check_resumes(sets, dir, n);
+    }
+}
+
 /* ---- errors ---------------------------------------------------------------- */
 
 /* Job 2 fails on whichever rank runs it: one error line naming job 2, every
@@ -458,6 +595,7 @@ int main(void)
     RUN(test_sobol_same_files);
     RUN(test_scan_same_files);
     RUN(test_killed_run_resumes);
+    RUN(test_interrupted_run);
     RUN(test_job_error_once);
     RUN(test_refusals);
     char rm[300];

@@ -53,6 +53,7 @@ static int run_command(vbi_mpi *m, int argc, char **argv)
     if (rc >= 0)
         return rc;
     o.scheduler = vbi_mpi_scheduler(m);
+    m->stop_flag = cli_interrupt_flag();
     o.follower = m->rank != 0;
     if (o.follower)
         o.plot = 0; /* rank 0 draws the figures (--plot) */

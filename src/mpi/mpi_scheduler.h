@@ -12,6 +12,7 @@
 #define VBI_MPI_SCHEDULER_H
 
 #include <mpi.h>
+#include <signal.h>
 
 #include "vbi/error.h"
 #include "vbi/study.h"
@@ -21,6 +22,10 @@ typedef struct vbi_mpi {
     int rank, size;
     int thread_level; /* what MPI_Init_thread provided */
     vbi_scheduler scheduler;
+    /* Rank 0 writes another rank's stop value (its signal) here when that
+     * rank asks to stop and the flag is still 0; NULL: nowhere. vbi-mpi
+     * points it at the command's flag (the run's vbi_jobs_config.stop). */
+    volatile sig_atomic_t *stop_flag;
 } vbi_mpi;
 
 /* Bind m to `comm` (after MPI_Init_thread, which provided `thread_level`). */

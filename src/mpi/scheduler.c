@@ -40,6 +40,7 @@
 typedef struct result_msg {
     long job;
     int code;
+    int stop; /* the sender's stop flag (vbi_jobs_config.stop): a signal it got */
     double out[VBI_MAX_OUTPUTS];
     char msg[VBI_ERROR_MSG_SIZE];
 } result_msg;
@@ -156,6 +157,7 @@ typedef struct master {
     int stop;            /* hand out no more                  */
     int computing;       /* rank 0's compute threads still at work */
     int report_failed;   /* the log could not be written: report no more */
+    long reported;       /* jobs run and reported (not the skipped ones) */
     long fail_job;       /* the lowest failed job, or -1      */
     vbi_error fail_err;
     omp_lock_t lock;
@@ -167,6 +169,9 @@ static long take_next(master *ms)
     const vbi_jobs_config *cfg = ms->cfg;
     long j = -1;
     omp_set_lock(&ms->lock);
+    /* rank 0's own stop flag: hand out no more jobs (the running ones finish) */
+    if (vbi_jobs_stop_requested(cfg))
+        ms->stop = 1;
     if (!ms->stop) {
         while (ms->next < cfg->n_jobs && cfg->skip && cfg->skip[ms->next])
             ms->next++;
@@ -220,6 +225,19 @@ static void compute_thread(master *ms)
     omp_unset_lock(&ms->lock);
 }
 
+/* Another rank was told to stop (SIGTERM from mpirun, a batch system's
+ * signal): rank 0 stops handing out jobs as if it had been signalled, and
+ * raises its own flag when it may (vbi-mpi's: the command then reports the
+ * interruption and its signal). */
+static void remote_stop(const vbi_mpi *m, master *ms, int value)
+{
+    omp_set_lock(&ms->lock);
+    ms->stop = 1;
+    omp_unset_lock(&ms->lock);
+    if (m->stop_flag && !*m->stop_flag)
+        *m->stop_flag = (sig_atomic_t)value;
+}
+
 /* Take in every waiting message and answer each request with the next job;
  * *byes counts the ranks whose threads have all stopped. How many there were. */
 static int serve(const vbi_mpi *m, master *ms, int *byes)
@@ -234,6 +252,8 @@ static int serve(const vbi_mpi *m, master *ms, int *byes)
         MPI_Recv(&msg, (int)sizeof msg, MPI_BYTE, status.MPI_SOURCE, TAG_RESULT, m->comm,
                  MPI_STATUS_IGNORE);
         handled++;
+        if (msg.stop)
+            remote_stop(m, ms, msg.stop);
         if (msg.job == JOB_BYE) {
             (*byes)++;
             continue;
@@ -272,6 +292,7 @@ static void report_in_order(master *ms, long *cursor)
             ms->report_failed = 1;
             return;
         }
+        ms->reported += !skipped;
         (*cursor)++;
     }
 }
@@ -335,11 +356,14 @@ static vbi_status run_master(const vbi_mpi *m, const vbi_jobs_config *cfg,
     if (no_memory)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the MPI schedule");
     if (ms.fail_job >= 0) {
+        vbi_jobs_finish(cfg, ms.reported, NULL); /* the count only */
         if (err)
             *err = ms.fail_err;
         return ms.fail_err.code ? ms.fail_err.code : VBI_EINVAL;
     }
-    return VBI_OK;
+    /* VBI_INTERRUPTED when a stop left jobs undone; every job handed out
+     * before it was run and reported in order */
+    return vbi_jobs_finish(cfg, ms.reported, err);
 }
 
 /* ---- the other ranks ---------------------------------------------------- */
@@ -351,6 +375,8 @@ static void worker_thread(const vbi_mpi *m, const vbi_jobs_config *cfg, const vb
     msg.job = JOB_NONE;
     for (;;) {
         long j;
+        /* this rank's stop flag goes to rank 0 with every request */
+        msg.stop = cfg->stop ? (int)*cfg->stop : 0;
 #pragma omp critical(vbi_mpi_comm)
         {
             MPI_Send(&msg, (int)sizeof msg, MPI_BYTE, 0, TAG_RESULT, m->comm);
