@@ -32,15 +32,21 @@ static const struct {
      "         [--threads N]",
      "One run per speed: DAF curves, the worst speed, the peaks with the critical speed\n"
      "that explains each, and the relevant critical speeds ranked. --output NAME adds a\n"
-     "result name (the first is the one peaks are found on)."},
+     "result name (the first is the one peaks are found on). With --out DIR each case is\n"
+     "logged as it finishes (DIR/scan_cases.csv); Ctrl-C or SIGTERM stops at the next\n"
+     "case (exit 130/143) and --resume runs the rest."},
     {"converge", cmd_converge, "--set --json --out --plot --modes --tol", "vbi converge CONFIG --modes FROM:TO [--tol T] [--set PATH=VALUE]... [--json] [--out DIR [--plot]]",
      "Accuracy of the modal path against fem as the number of modes grows, with and\n"
      "without the static correction; recommended_modes: the fewest modes (with the\n"
      "correction) whose every error is within T (default 0.005 = 0.5 %)."},
     {"study", cmd_study, "--set --json --out --plot --resume --threads", "vbi study CONFIG [--set PATH=VALUE]... [--json] [--out DIR [--plot]] [--resume] [--threads N]",
-     "Parametric grid x Monte Carlo road profiles from the \"study\" block."},
+     "Parametric grid x Monte Carlo road profiles from the \"study\" block. With --out DIR\n"
+     "each case is logged as it finishes (DIR/study_cases.csv); Ctrl-C or SIGTERM stops at\n"
+     "the next case (exit 130/143) and --resume runs the rest."},
     {"sobol", cmd_sobol, "--set --json --out --plot --resume --threads", "vbi sobol CONFIG [--set PATH=VALUE]... [--json] [--out DIR [--plot]] [--resume] [--threads N]",
-     "Sobol sensitivity indices (first and total order) from the \"sobol\" block."},
+     "Sobol sensitivity indices (first and total order) from the \"sobol\" block. With\n"
+     "--out DIR each case is logged as it finishes (DIR/sobol_cases.csv); Ctrl-C or SIGTERM\n"
+     "stops at the next case (exit 130/143) and --resume runs the rest."},
     {"codes", cmd_codes, "--set --json --realizations", "vbi codes CONFIG [--realizations N] [--set PATH=VALUE]... [--json]",
      "Design-code dynamic factors beside the computed DAF (with --realizations N: the\n"
      "P95 of N road profiles)."},
@@ -66,7 +72,8 @@ static void print_usage(FILE *f)
     fprintf(f, "  vbi --version | vbi help [COMMAND | config | results | vehicles]\n\n"
                "vbi CMD --help (or -h) shows one command; the reference is in vbi help config\n"
                "and vbi help results, and in man vbi.\n"
-               "Exit status: 0 success, 2 bad usage or input, 1 other failure.\n");
+               "Exit status: 0 success, 2 bad usage or input, 1 other failure, 130 or 143 scan,\n"
+               "study or sobol stopped by SIGINT or SIGTERM (run it again with --resume).\n");
 }
 #endif
 
