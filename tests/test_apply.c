@@ -428,7 +428,7 @@ static void test_study_without_a_document(void)
         return;
     }
     vbi_case_source ref_src = {doc_route_make, doc, base};
-    vbi_study_run_opts opts = {2, NULL, NULL, NULL, NULL, NULL};
+    vbi_study_run_opts opts = {.threads = 2};
     vbi_study_result ref, got;
     CHECK_INT(vbi_study_run(&ref_src, &sp, &opts, &ref, &e), VBI_OK);
     vbi_doc_destroy(doc);
