@@ -220,7 +220,7 @@ static void test_every_key_as_the_document_route(void)
         str("analysis.contact", "linear"),         num("analysis.free_vibration", 0.35),
         num("analysis.daf_point", 18.5),           num("output.points.1", 45.5),
         num("fatigue.detail_category", 90),        num("fatigue.gamma_Mf", 1.35),
-        num("codes.joint_distance", 2.5),
+        num("codes.joint_distance", 2.5),          num("output.points.01", 12.75),
     };
     for (size_t i = 0; i < sizeof a / sizeof *a; i++)
         same_case(doc_a, &a[i], 1);

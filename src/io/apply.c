@@ -512,7 +512,7 @@ static int match(const char *pattern, const char *path, int *idx)
     const char *p = pattern, *q = path;
     while (*p && *q) {
         if (p[0] == '#') {
-            if (*q < '0' || *q > '9' || (q[0] == '0' && q[1] >= '0' && q[1] <= '9'))
+            if (*q < '0' || *q > '9') /* "01" is element 1, as --set reads it */
                 return 0;
             long v = 0;
             while (*q >= '0' && *q <= '9' && v < 1000000)
