@@ -428,8 +428,8 @@ static void wait_end(pid_t pid, int *status, const pid_t *ranks, int nr)
 }
 
 /* The interrupted run's stderr: the one line of rank 0, its count equal to
- * the log's rows; the count. */
-static long check_interrupted_line(const char *errp, const char *log)
+ * the log's rows, of `nj` cases; the count. */
+static long check_interrupted_line(const char *errp, const char *log, long nj)
 {
     CHECK(slurp(errp, err_buf, sizeof err_buf) >= 0);
     int lines = 0;
@@ -448,15 +448,15 @@ static long check_interrupted_line(const char *errp, const char *log)
     CHECK_INT(lines, 1);
     if (lines != 1)
         fprintf(stderr, "stderr of the interrupted run: %s\n", err_buf);
-    CHECK_INT(total, STUDY_NJ);
-    CHECK(n >= 1 && n < STUDY_NJ);
+    CHECK_INT(total, nj);
+    CHECK(n >= 1 && n < nj);
     CHECK_INT(log_rows(log), n);
     return n;
 }
 
 /* The interrupted directory resumed on two ranks: every logged case reused,
- * the files of one uninterrupted thread (kill_ref, made above). */
-static void check_resumes(const char *sets, const char *dir, long n)
+ * the files of one uninterrupted thread (in `ref`). */
+static void check_resumes(const char *sets, const char *dir, long n, const char *ref)
 {
     CHECK_INT(sh("%s -np 2 %s study %s %s --threads 1 --resume --json --out %s", mpirun,
                  vbi_mpi(), study_cfg, sets, dir),
@@ -464,8 +464,6 @@ static void check_resumes(const char *sets, const char *dir, long n)
     char want[64];
     snprintf(want, sizeof want, "\"resumed\": %ld,", n);
     CHECK_STR_CONTAINS(out_buf, want);
-    char ref[400];
-    snprintf(ref, sizeof ref, "%s/kill_ref", tmp);
     CHECK(same_dirs(ref, dir) == 3);
 }
 
@@ -476,13 +474,24 @@ static void check_resumes(const char *sets, const char *dir, long n)
  * odls_base_sigkill_timeout (1 s), sends the ranks SIGTERM, SIGKILL after as
  * long again, and exits 1 itself; the ranks stop the same way (a case here
  * takes tens of milliseconds, well within that second). Both resume to the
- * uninterrupted files. */
+ * uninterrupted files. The second run is longer (252 cases of a finer step,
+ * some seconds on two ranks): it must outlast mpirun's second of delay. */
 static void test_interrupted_run(void)
 {
-    static const char sets[] =
-        "--set analysis.dt=0.0005 --set road.approach_length=100 --set analysis.free_vibration=1";
+    static const char *const sets_of[2] = {
+        "--set analysis.dt=0.0005 --set road.approach_length=100 --set analysis.free_vibration=1",
+        "--set analysis.dt=0.0002 --set road.approach_length=100 --set analysis.free_vibration=1 "
+        "--set study.realizations=12"};
+    const long nj_of[2] = {STUDY_NJ, 7 * 3 * 12};
     const char *const how[2] = {"ranks", "mpirun"};
     for (int k = 0; k < 2; k++) {
+        const char *sets = sets_of[k];
+        char ref[400];
+        snprintf(ref, sizeof ref, "%s/kill_ref", tmp); /* test_killed_run_resumes's */
+        if (k == 1) {
+            snprintf(ref, sizeof ref, "%s/int_ref", tmp);
+            CHECK_INT(sh("%s study %s %s --threads 1 --out %s", vbi(), study_cfg, sets, ref), 0);
+        }
         char dir[300], log[400], errp[300], cmd[2048];
         snprintf(dir, sizeof dir, "%s/int_%s", tmp, how[k]);
         snprintf(log, sizeof log, "%s/study_cases.csv", dir);
@@ -512,9 +521,9 @@ static void test_interrupted_run(void)
             wait_end(pid, &status, ranks, nr);
         CHECK(WIFEXITED(status));
         CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, k == 0 ? 143 : 1);
-        const long n = check_interrupted_line(errp, log);
+        const long n = check_interrupted_line(errp, log, nj_of[k]);
         if (n >= 1)
-            check_resumes(sets, dir, n);
+            check_resumes(sets, dir, n, ref);
     }
 }
 
