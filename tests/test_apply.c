@@ -493,6 +493,61 @@ static void test_case_built_by_hand(void)
     free(c);
 }
 
+/* Speed that changes (issue 18): a braking lorry with a body height and a
+ * vehicle on a speed profile; the keys of both, alone and together, and
+ * the document route's refusals (a stop before the exit, a profile with an
+ * acceleration or a speed, positions out of order, a height without pitch). */
+static const char doc_c[] =
+    "{ \"bridge\": { \"spans\": [28.5], \"EI\": 2.6e10, \"mass_per_length\": 4100 }, "
+    "\"vehicles\": [ { \"acceleration\": -1.75, \"bodies\": [ { \"name\": \"b\", \"mass\": 17000, "
+    "\"pitch_inertia\": 6.4e4, \"x\": 2.3, \"height\": 1.25 }, { \"name\": \"t\", \"mass\": 900 } ], "
+    "\"axles\": [ { \"x\": 0, \"mass\": 1250, \"tyre_k\": 3.2e6, \"suspension\": { \"body\": \"b\", "
+    "\"k\": 1.7e6 } }, { \"x\": 4.6, \"mass\": 1300, \"tyre_k\": 3.3e6, \"suspension\": { \"body\": "
+    "\"b\", \"k\": 1.9e6 } }, { \"x\": 6.1, \"mass\": 800, \"tyre_k\": 2e6, \"suspension\": { "
+    "\"body\": \"t\", \"k\": 5e5 } } ] }, "
+    "{ \"direction\": \"-x\", \"start\": 6.5, \"speed_profile\": [ { \"x\": -2.5, \"speed_kmh\": 85 }, "
+    "{ \"x\": 12.25, \"speed_kmh\": 62.5 }, { \"x\": 40, \"speed_kmh\": 70 } ], "
+    "\"axles\": [ { \"x\": 0, \"load\": 90000 } ] } ], "
+    "\"road\": { \"approach_length\": 15 }, \"analysis\": { \"speed_kmh\": 75.5 } }";
+
+static void test_changing_speed(void)
+{
+    const vbi_job_value one[] = {
+        num("vehicles.0.acceleration", -2.35),         num("vehicles.0.acceleration", 1.5),
+        num("vehicles.0.bodies.0.height", 0.95),        num("vehicles.0.bodies.0.height", 0),
+        num("vehicles.1.speed_profile.1.x", 15.5),      num("vehicles.1.speed_profile.0.x", -7),
+        num("vehicles.1.speed_profile.2.speed_kmh", 45), num("vehicles.1.speed_profile.0.speed_kmh", 91),
+        num("vehicles.1.start", 1.5),                   num("analysis.speed_kmh", 88),
+        num("road.approach_length", 4),                 num("vehicles.0.speed", 25.5),
+        str("vehicles.1.direction", "+x"),              num("bridge.spans.0", 31.5),
+    };
+    for (size_t i = 0; i < sizeof one / sizeof *one; i++)
+        same_case(doc_c, &one[i], 1);
+    const vbi_job_value cell[] = {num("vehicles.0.acceleration", -3.1),
+                                  num("analysis.speed_kmh", 95),
+                                  num("vehicles.1.speed_profile.1.speed_kmh", 40)};
+    same_case(doc_c, cell, 3);
+    vbi_job_value v[2];
+    v[0] = num("vehicles.0.acceleration", -6); /* stops after 36.7 m of 49.6 */
+    same_error(doc_c, v, 1, "--set: vehicles.0.acceleration: braking from 75.5 km/h");
+    v[0] = num("analysis.speed_kmh", 40); /* the file's braking now stops it */
+    same_error(doc_c, v, 1, "case.json: vehicles.0.acceleration: braking from 40 km/h");
+    v[0] = num("vehicles.1.speed_profile.1.speed_kmh", 0);
+    same_error(doc_c, v, 1, "--set: vehicles.1.speed_profile.1.speed_kmh: the vehicle comes to a stop");
+    v[0] = num("vehicles.1.speed_profile.1.speed_kmh", -5);
+    same_error(doc_c, v, 1, "must be a speed >= 0 in km/h");
+    v[0] = num("vehicles.1.speed_profile.1.x", -3);
+    same_error(doc_c, v, 1, "--set: vehicles.1.speed_profile.1.x: positions must increase");
+    v[0] = num("vehicles.1.acceleration", -1);
+    same_error(doc_c, v, 1, "--set: vehicles.1.acceleration: conflicts with speed_profile");
+    v[0] = num("vehicles.1.speed_kmh", 60);
+    same_error(doc_c, v, 1, "--set: vehicles.1.speed_kmh: conflicts with speed_profile");
+    v[0] = num("vehicles.0.bodies.1.height", 0.8);
+    same_error(doc_c, v, 1, "--set: vehicles.0.bodies.1.height: needs pitch_inertia");
+    v[0] = num("vehicles.0.acceleration", 25);
+    same_error(doc_c, v, 1, "must be an acceleration in m/s^2 from -20 (braking) to 20 (got 25)");
+}
+
 int main(void)
 {
     RUN(test_every_key_as_the_document_route);
@@ -502,5 +557,6 @@ int main(void)
     RUN(test_keys_refused_at_set_up);
     RUN(test_study_without_a_document);
     RUN(test_case_built_by_hand);
+    RUN(test_changing_speed);
     return harness_finish();
 }

@@ -5,6 +5,8 @@
 #ifndef VBI_CASE_H
 #define VBI_CASE_H
 
+#include <stddef.h>
+
 #include "vbi/beam.h"
 #include "vbi/error.h"
 #include "vbi/road.h"
@@ -114,13 +116,36 @@ typedef struct vbi_motion {
     double x;
     double velocity;
     double acceleration;
+    double speed;             /* m/s, |velocity|                              */
+    double path_acceleration; /* m/s^2 along the direction of travel          */
 } vbi_motion;
+/* The law of motion: constant speed; or constant acceleration from t = 0
+ * (x = x0 + v0 t + a t^2/2; a braking vehicle, once stopped, stays); or a
+ * speed profile, v linear in the front axle's position between its points
+ * and held before the first and after the last (src/case/case.c). */
 void vbi_vehicle_motion(const vbi_vehicle_params *v, double L, double t, vbi_motion *m);
 /* The position (m) of the axle `offset` m behind the front axle (vehicle
  * frame) when the front axle is at x_front. */
 double vbi_vehicle_axle_x(const vbi_vehicle_params *v, double x_front, double offset);
-/* The time (s) at which the vehicle's last axle leaves [0, L]. */
+/* The time (s) at which the vehicle's last axle leaves [0, L]; INFINITY if
+ * it stops before (vbi_vehicle_motion_check refuses that). */
 double vbi_vehicle_exit_time(const vbi_vehicle_params *v, double L);
+/* The speed (m/s) at t = 0: `speed`, or the speed profile's at the start. */
+double vbi_vehicle_speed_at_start(const vbi_vehicle_params *v);
+/* The highest speed (m/s) from t = 0 to the exit time (`speed` at
+ * constant speed). */
+double vbi_vehicle_speed_max(const vbi_vehicle_params *v, double L);
+/* The lowest and highest speed (m/s) while the vehicle is on the bridge,
+ * from its front axle's arrival to its last axle's departure (both
+ * `speed` at constant speed). */
+void vbi_vehicle_speed_range(const vbi_vehicle_params *v, double L, double *vmin, double *vmax);
+/* Whether the motion takes the vehicle off a bridge of length L: a braking
+ * vehicle, or a speed profile, that would come to a stop (or stands still
+ * at its start) before its last axle has left the bridge is VBI_EINVAL,
+ * with the key relative to the vehicle ("acceleration",
+ * "speed_profile.2.speed_kmh") in key and the reason in err. */
+vbi_status vbi_vehicle_motion_check(const vbi_vehicle_params *v, double L, char *key,
+                                    size_t key_size, vbi_error *err);
 
 /* The wheel path: from the lowest position any axle takes between t = 0
  * and the time the last axle of the last vehicle leaves the bridge to the

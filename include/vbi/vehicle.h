@@ -29,6 +29,7 @@ extern "C" {
 #define VBI_MAX_LINKS 32
 #define VBI_MAX_VEHICLES 16
 #define VBI_NAME_SIZE 32
+#define VBI_MAX_SPEED_POINTS 64 /* points of a speed profile */
 
 typedef struct vbi_body_params {
     char name[VBI_NAME_SIZE];
@@ -36,6 +37,9 @@ typedef struct vbi_body_params {
     double pitch_inertia; /* kg m^2, about the centre of mass */
     int has_pitch;        /* pitch DOF when a pitch inertia is given */
     double x;             /* m, centre of mass in the vehicle frame  */
+    double height;        /* m, centre of mass above the axles, >= 0: the
+                           * inertial pitching moment m a h under an
+                           * acceleration a (pitch DOF only); 0 = none */
 } vbi_body_params;
 
 typedef struct vbi_axle_params {
@@ -56,6 +60,16 @@ typedef struct vbi_link_params {
     double k, c;     /* N/m, N s/m       */
 } vbi_link_params;
 
+/* A point of a speed profile: the front axle's position along its direction
+ * of travel (m past the abutment it enters by: the bridge's x for a +x
+ * vehicle, L - x for a -x one; negative on the approach) and the speed
+ * there (m/s, >= 0). The speed is linear in the position between points and
+ * held before the first and after the last (vbi_vehicle_motion). */
+typedef struct vbi_speed_point {
+    double x;
+    double speed;
+} vbi_speed_point;
+
 typedef struct vbi_vehicle_params {
     char name[VBI_NAME_SIZE];
     char key[VBI_NAME_SIZE]; /* config key path ("vehicle", "vehicles.1") for messages */
@@ -65,9 +79,14 @@ typedef struct vbi_vehicle_params {
     vbi_link_params links[VBI_MAX_LINKS];
     double axle_load; /* N; > 0 scales sprung masses so the heaviest static axle load equals it */
     double start;     /* m of the front axle before the abutment it enters by, t = 0 */
-    double speed;     /* m/s, > 0 (at t = 0)                                  */
+    double speed;     /* m/s, > 0 (at t = 0; with a speed profile, the profile's
+                       * speed at the start, which the motion does not read) */
     int direction;    /* >= 0: travels in +x from the left abutment (the default);
                        * < 0: in -x from the right abutment (vbi_vehicle_motion) */
+    double acceleration; /* m/s^2 along the direction of travel, constant from
+                          * t = 0 (negative: braking); 0 with a speed profile */
+    int n_speed_points;  /* > 0: the speed follows speed_points instead   */
+    vbi_speed_point speed_points[VBI_MAX_SPEED_POINTS];
 } vbi_vehicle_params;
 
 typedef struct vbi_vehicle {
@@ -97,6 +116,13 @@ typedef struct vbi_vehicle {
  * the Cholesky factorisation through. *out is the caller's; NULL on error. */
 vbi_status vbi_vehicle_create(const vbi_vehicle_params *p, vbi_vehicle **out, vbi_error *err);
 void vbi_vehicle_destroy(vbi_vehicle *v);
+
+/* The generalised inertial loads of an acceleration a (m/s^2 along the
+ * direction of travel) added to f (n_dofs): on each pitching body with a
+ * height h, the moment m a h on its pitch DOF (N m, nose-up positive:
+ * braking, a < 0, pitches the nose down). Bodies without height, or
+ * without a pitch DOF, get none. Returns whether any load was added. */
+int vbi_vehicle_inertial_loads(const vbi_vehicle *v, double a, double *f);
 
 /* Vertical displacement of the vehicle-frame point x on body `body` for the
  * DOF vector z: z_b + theta (x_b - x). */

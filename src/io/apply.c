@@ -71,6 +71,13 @@ const io_field io_fields[F_COUNT] = {
     [F_DETAIL] = {0, 0, 1000, RD_GT, "an EN 1993-1-9 detail category in MPa (e.g. 71)"},
     [F_GAMMA_MF] = {0, 1, 10, 0, "a partial factor >= 1"},
     [F_JOINT] = {0, 0, 1e5, 0, "a distance >= 0 in m from an expansion joint"},
+    [F_ACCELERATION] = {0, -20, 20, 0, "an acceleration in m/s^2 from -20 (braking) to 20"},
+    [F_BODY_HEIGHT] = {0, 0, 100, 0,
+                       "a height >= 0 m of the centre of mass above the axles (at most 100)"},
+    [F_PROFILE_X] = {0, -1e5, 1e5, 0,
+                     "the front axle's position in m past the abutment it enters by "
+                     "(negative before it)"},
+    [F_PROFILE_SPEED_KMH] = {0, 0, 3600, 0, "a speed >= 0 in km/h (at most 3600)"},
 };
 
 /* ---- one application ---------------------------------------------------------- */
@@ -260,8 +267,51 @@ SET(set_link_k, VEH.links[IDX0].k = x)
 SET(set_link_c, VEH.links[IDX0].c = x)
 SET(set_axle_load_kN, VEH.axle_load = x * 1e3)
 SET(set_start, VEH.start = x; a->c->given.start_from_approach[a->vi] = 0)
-SET(set_speed, VEH.speed = x; a->c->given.speed_from_analysis[a->vi] = 0)
-SET(set_speed_kmh, VEH.speed = x * KMH; a->c->given.speed_from_analysis[a->vi] = 0)
+SET(set_profile_x, VEH.speed_points[IDX0].x = x)
+SET(set_profile_speed, VEH.speed_points[IDX0].speed = x * KMH)
+
+/* A speed profile gives the vehicle's speeds: its own speed or an
+ * acceleration conflicts with it (read_vehicle_motion's message). */
+static vbi_status profile_conflict(const ap *a)
+{
+    char got[64];
+    describe_value(a->v, got, sizeof got);
+    return fail_at(a, a->v->path, got,
+                   "conflicts with speed_profile, which gives this vehicle's speeds: give one "
+                   "of the two");
+}
+static vbi_status set_speed(ap *a, double x)
+{
+    if (VEH.n_speed_points > 0)
+        return profile_conflict(a);
+    VEH.speed = x;
+    a->c->given.speed_from_analysis[a->vi] = 0;
+    return VBI_OK;
+}
+static vbi_status set_speed_kmh(ap *a, double x)
+{
+    return set_speed(a, x * KMH);
+}
+static vbi_status set_acceleration(ap *a, double x)
+{
+    if (VEH.n_speed_points > 0)
+        return profile_conflict(a);
+    VEH.acceleration = x;
+    return VBI_OK;
+}
+/* read_body's check: the moment acts on the pitch DOF */
+static vbi_status set_body_height(ap *a, double x)
+{
+    if (x > 0 && !VEH.bodies[IDX0].has_pitch) {
+        char got[64];
+        describe_value(a->v, got, sizeof got);
+        return fail_at(a, a->v->path, got,
+                       "needs pitch_inertia: the inertial pitching moment m a h acts on the "
+                       "body's pitch, which a body without pitch_inertia does not have");
+    }
+    VEH.bodies[IDX0].height = x;
+    return VBI_OK;
+}
 SET(set_gd, a->c->given.gd_n0 = x; a->c->given.has_gd = 1; a->dirty |= DIRTY_ROAD)
 SET(set_waviness, a->c->road.waviness = x)
 SET(set_band_i, a->c->road.band[IDX0] = x; a->dirty |= DIRTY_BAND)
@@ -411,7 +461,7 @@ static vbi_status set_modes(ap *a, double x)
  * (a study varies existing elements; it does not append). */
 enum {
     C_NONE, C_SPANS, C_SUPPORTS, C_SEGMENTS, C_TWO, C_BODIES, C_AXLES, C_LINKS, C_FEATURES,
-    C_POINTS
+    C_POINTS, C_SPEED_POINTS
 };
 
 /* "V." stands for the vehicle ("vehicle" or "vehicles.N"), "#" for an index. */
@@ -466,6 +516,10 @@ static const apply_key apply_keys[] = {
     {"V.speed", F_SPEED, C_NONE, set_speed},
     {"V.speed_kmh", F_SPEED_KMH, C_NONE, set_speed_kmh},
     {"V.direction", -1, C_NONE, set_direction},
+    {"V.acceleration", F_ACCELERATION, C_NONE, set_acceleration},
+    {"V.bodies.#.height", F_BODY_HEIGHT, C_BODIES, set_body_height},
+    {"V.speed_profile.#.x", F_PROFILE_X, C_SPEED_POINTS, set_profile_x},
+    {"V.speed_profile.#.speed_kmh", F_PROFILE_SPEED_KMH, C_SPEED_POINTS, set_profile_speed},
     {"road.class", -1, C_NONE, set_class},
     {"road.Gd_n0", F_GD_N0, C_NONE, set_gd},
     {"road.waviness", F_WAVINESS, C_NONE, set_waviness},
@@ -543,6 +597,7 @@ static int count_of(const vbi_case *c, int vi, int what)
     case C_LINKS: return v ? v->n_links : 0;
     case C_FEATURES: return c->road.n_features;
     case C_POINTS: return c->analysis.n_points;
+    case C_SPEED_POINTS: return v ? v->n_speed_points : 0;
     default: return 1;
     }
 }
@@ -728,10 +783,33 @@ static vbi_status derive_motion(const ap *a)
             return fail_at(a, path, got, "must lie on the bridge, 0 to %.17g m", L);
         }
     for (int i = 0; i < c->n_vehicles; i++) {
+        vbi_vehicle_params *v = &c->vehicles[i];
         if (g->start_from_approach[i])
-            c->vehicles[i].start = g->approach_length;
+            v->start = g->approach_length;
         if (g->speed_from_analysis[i])
-            c->vehicles[i].speed = g->speed;
+            v->speed = g->speed;
+        /* read_speed_profile's order and resolve_vehicles' speed at the start */
+        for (int k = 1; k < v->n_speed_points; k++)
+            if (!(v->speed_points[k].x > v->speed_points[k - 1].x)) {
+                snprintf(path, sizeof path, "%s.speed_profile.%d.x", v->key, k);
+                describe_number(v->speed_points[k].x, got, sizeof got);
+                return fail_at(a, path, got,
+                               "positions must increase: this point must lie beyond the "
+                               "previous one (x = %.17g m)",
+                               v->speed_points[k - 1].x);
+            }
+        if (v->n_speed_points > 0)
+            v->speed = vbi_vehicle_speed_at_start(v);
+    }
+    /* resolve_vehicles' check that each vehicle gets off the bridge */
+    for (int i = 0; i < c->n_vehicles; i++) {
+        char key[64];
+        vbi_error e;
+        vbi_error_clear(&e);
+        if (vbi_vehicle_motion_check(&c->vehicles[i], L, key, sizeof key, &e)) {
+            snprintf(path, sizeof path, "%s.%s", c->vehicles[i].key, key);
+            return fail_at(a, path, NULL, "%s", e.msg);
+        }
     }
     if (c->road.file_n > 0)
         c->road.file_slack = vbi_case_road_margin(c) + 1e-6;

@@ -37,8 +37,9 @@ static const char *const support_keys[] = {"type", "k_vertical", "k_rotation", N
 static const char *const section_keys[] = {"I", "z_top", "z_bottom", NULL};
 static const char *const vehicle_keys[] = {"description", "name", "bodies", "axles", "links",
                                            "axle_load_kN", "start", "speed", "speed_kmh", "direction",
-                                           NULL};
-static const char *const body_keys[] = {"name", "mass", "pitch_inertia", "x", NULL};
+                                           "acceleration", "speed_profile", NULL};
+static const char *const speed_point_keys[] = {"x", "speed_kmh", NULL};
+static const char *const body_keys[] = {"name", "mass", "pitch_inertia", "x", "height", NULL};
 static const char *const axle_keys[] = {"x", "mass", "load", "tyre_k", "tyre_c", "suspension",
                                         NULL};
 static const char *const susp_keys[] = {"body", "k", "c", NULL};
@@ -76,6 +77,7 @@ static const struct {
     {"vehicle.axles[]", axle_keys},
     {"vehicle.axles[].suspension", susp_keys},
     {"vehicle.links[]", link_keys},
+    {"vehicle.speed_profile[]", speed_point_keys},
     {"road", road_keys},
     {"road.features[]", feat_keys},
     {"analysis", analysis_keys},
@@ -544,6 +546,14 @@ static vbi_status read_body(rd *r, const cJSON *b, vbi_vehicle_params *v, int i)
                        "missing: a body with pitch_inertia needs its centre of mass x (m "
                        "rearward of the front axle)");
     }
+    int has_height;
+    R(rd_field(r, b, "height", RD_OPTIONAL, F_BODY_HEIGHT, &bp->height, &has_height));
+    if (has_height && bp->height > 0 && !bp->has_pitch) {
+        rd_push(r, "height");
+        return rd_fail(r, cJSON_GetObjectItemCaseSensitive(b, "height"),
+                       "needs pitch_inertia: the inertial pitching moment m a h acts on the "
+                       "body's pitch, which a body without pitch_inertia does not have");
+    }
     rd_pop(r, l2);
     return VBI_OK;
 }
@@ -639,6 +649,41 @@ static vbi_status read_link(rd *r, const cJSON *l, vbi_vehicle_params *v, int i)
     return VBI_OK;
 }
 
+/* vehicle.speed_profile: [{x, speed_kmh}, ...], x increasing */
+static vbi_status read_speed_profile(rd *r, const cJSON *o, vbi_vehicle_params *v)
+{
+    const cJSON *sp = cJSON_GetObjectItemCaseSensitive(o, "speed_profile");
+    if (!sp)
+        return VBI_OK;
+    const size_t len = rd_push(r, "speed_profile");
+    if (!cJSON_IsArray(sp) || cJSON_GetArraySize(sp) < 1 ||
+        cJSON_GetArraySize(sp) > VBI_MAX_SPEED_POINTS)
+        return rd_fail(r, sp, "must be an array of 1 to %d points {\"x\": m, \"speed_kmh\": "
+                              "km/h}",
+                       VBI_MAX_SPEED_POINTS);
+    int i = 0;
+    for (const cJSON *e = sp->child; e; e = e->next, i++) {
+        vbi_speed_point *q = &v->speed_points[i];
+        const size_t l2 = rd_push_index(r, i);
+        R(rd_object(r, e, speed_point_keys));
+        R(rd_field(r, e, "x", RD_REQUIRED, F_PROFILE_X, &q->x, NULL));
+        if (i > 0 && !(q->x > v->speed_points[i - 1].x)) {
+            rd_push(r, "x");
+            return rd_fail(r, cJSON_GetObjectItemCaseSensitive(e, "x"),
+                           "positions must increase: this point must lie beyond the previous "
+                           "one (x = %.17g m)",
+                           v->speed_points[i - 1].x);
+        }
+        double kmh;
+        R(rd_field(r, e, "speed_kmh", RD_REQUIRED, F_PROFILE_SPEED_KMH, &kmh, NULL));
+        q->speed = kmh * KMH;
+        rd_pop(r, l2);
+    }
+    v->n_speed_points = i;
+    rd_pop(r, len);
+    return VBI_OK;
+}
+
 /* axle_load_kN, start, speed of a vehicle */
 static vbi_status read_vehicle_motion(rd *r, const cJSON *o, vbi_vehicle_params *v)
 {
@@ -670,10 +715,23 @@ static vbi_status read_vehicle_motion(rd *r, const cJSON *o, vbi_vehicle_params 
     }
     if (!has_start)
         v->start = NAN;
-    int has_speed;
+    int has_speed, has_accel;
     R(read_speed(r, o, &v->speed, &has_speed));
     if (!has_speed)
         v->speed = NAN;
+    R(rd_field(r, o, "acceleration", RD_OPTIONAL, F_ACCELERATION, &v->acceleration,
+               &has_accel));
+    R(read_speed_profile(r, o, v));
+    if (v->n_speed_points > 0 && (has_speed || has_accel)) {
+        const char *other = has_accel ? "acceleration"
+                            : cJSON_GetObjectItemCaseSensitive(o, "speed") ? "speed"
+                                                                           : "speed_kmh";
+        const size_t l2 = rd_push(r, other);
+        (void)l2;
+        return rd_fail(r, cJSON_GetObjectItemCaseSensitive(o, other),
+                       "conflicts with speed_profile, which gives this vehicle's speeds: "
+                       "give one of the two");
+    }
     return VBI_OK;
 }
 
@@ -999,6 +1057,43 @@ static vbi_status read_codes(rd *r, const cJSON *o, vbi_analysis_params *a)
 
 /* ---- the whole case ----------------------------------------------------------- */
 
+/* Each vehicle's start and speed where it gives none (the approach length,
+ * the analysis speed: NaN when there is none), and the check that its
+ * motion takes it off the bridge (of length L). */
+static vbi_status resolve_vehicles(rd *r, vbi_case *c, double L, double approach, double speed)
+{
+    for (int i = 0; i < c->n_vehicles; i++) {
+        vbi_vehicle_params *v = &c->vehicles[i];
+        if (!isfinite(v->start))
+            v->start = approach;
+        if (v->n_speed_points > 0) {
+            /* the speed at the start, for the results and the checks that
+             * ask for one (the motion follows the profile) */
+            v->speed = vbi_vehicle_speed_at_start(v);
+        } else if (!isfinite(v->speed)) {
+            if (!isfinite(speed)) {
+                snprintf(r->path, sizeof r->path, "analysis.speed_kmh");
+                return rd_fail(r, NULL, "missing: give the speed (analysis.speed_kmh or "
+                                        "analysis.speed in m/s, or each vehicle's own)");
+            }
+            v->speed = speed;
+        }
+    }
+    /* A vehicle must get off the bridge: one that brakes to a stop, or
+     * whose speed profile reaches 0, before its last axle has left is an
+     * input error at the key that makes it stop. */
+    for (int i = 0; i < c->n_vehicles; i++) {
+        char key[64];
+        vbi_error e;
+        vbi_error_clear(&e);
+        if (vbi_vehicle_motion_check(&c->vehicles[i], L, key, sizeof key, &e)) {
+            snprintf(r->path, sizeof r->path, "%s.%s", c->vehicles[i].key, key);
+            return rd_fail(r, NULL, "%s", e.msg);
+        }
+    }
+    return VBI_OK;
+}
+
 /* DOC_CHECK_ONLY: validate without reading road profile files and without
  * the study and sobol blocks (the check of those blocks' values, below).
  * DOC_CASE_ONLY: the case alone, without re-validating those blocks (the
@@ -1132,21 +1227,11 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
     c->given.approach_length = approach;
     c->given.daf_point_default = isnan(c->analysis.daf_point);
     for (int i = 0; i < c->n_vehicles; i++) {
-        vbi_vehicle_params *v = &c->vehicles[i];
-        c->given.start_from_approach[i] = !isfinite(v->start);
-        c->given.speed_from_analysis[i] = !isfinite(v->speed);
-        if (!isfinite(v->start))
-            v->start = approach;
-        if (!isfinite(v->speed)) {
-            if (!has_speed) {
-                snprintf(r->path, sizeof r->path, "analysis.speed_kmh");
-                st = rd_fail(r, NULL, "missing: give the speed (analysis.speed_kmh or "
-                                      "analysis.speed in m/s, or each vehicle's own)");
-                goto fail;
-            }
-            v->speed = speed;
-        }
+        c->given.start_from_approach[i] = !isfinite(c->vehicles[i].start);
+        c->given.speed_from_analysis[i] =
+            !isfinite(c->vehicles[i].speed) && c->vehicles[i].n_speed_points == 0;
     }
+    TRY(resolve_vehicles(r, c, L, approach, has_speed ? speed : NAN));
     /* A profile file need only cover the wheel path: the sampling margin
      * vbi_case_road_range adds beyond it is held at the file's end values.
      * The 1e-6 m on top absorbs round-off in "exactly" (the front axle's

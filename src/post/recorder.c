@@ -431,6 +431,26 @@ static vbi_status finish_fatigue(const vbi_recorder *rec, vbi_results *r, vbi_er
     return VBI_OK;
 }
 
+/* The largest resonance risk over the speeds a vehicle has on the bridge
+ * (its one speed at constant speed): at both ends of the range and at the
+ * most relevant critical speeds inside it, where the risk peaks. */
+static double risk_over_speeds(const vbi_resonance_mode *rm, int nm, const vbi_spacing *sp,
+                               int nsp, const vbi_vehicle_params *vp, double L)
+{
+    double vlo, vhi;
+    vbi_vehicle_speed_range(vp, L, &vlo, &vhi);
+    double R = vbi_resonance_risk_at(rm, nm, sp, nsp, vlo);
+    if (!(vhi > vlo))
+        return R;
+    R = fmax(R, vbi_resonance_risk_at(rm, nm, sp, nsp, vhi));
+    vbi_critical_speed cs[64];
+    const int nc = vbi_critical_speeds_relevant(rm, nm, sp, nsp, cs, 64);
+    for (int k = 0; k < nc; k++)
+        if (cs[k].speed > vlo && cs[k].speed < vhi)
+            R = fmax(R, vbi_resonance_risk_at(rm, nm, sp, nsp, cs[k].speed));
+    return R;
+}
+
 /* Resonance risk at the DAF point over the bridge modes that matter (those
  * up to the auto cut-off, weighted by their relevance there: vbi/resonance.h)
  * and every vehicle's spacings at its own speed. At a support, where every
@@ -456,7 +476,7 @@ static void finish_resonance(vbi_recorder *rec, vbi_results *r)
         const vbi_vehicle_params *vp = &veh->params;
         const int nsp = vbi_vehicle_spacing_loads(vp, veh->static_axle_load, sp,
                                                   vbi_vehicle_spacings_bound(vp));
-        const double R = vbi_resonance_risk_at(rm, nm, sp, nsp, vp->speed);
+        const double R = risk_over_speeds(rm, nm, sp, nsp, vp, rec->p.bridge->length);
         if (isfinite(R))
             r->resonance_risk = isfinite(r->resonance_risk) ? fmax(r->resonance_risk, R) : R;
     }

@@ -3,7 +3,8 @@
  * The tyre force of contact c is
  *   F_c = F0_c + k_t (w(x_c) + r(x_c) - z_a) + c_t (dw/dt + v dw/dx + v dr/dx - dz_a/dt)
  * (compression positive, F0_c the static axle load, v = dx_c/dt the axle's
- * instantaneous velocity from vbi_vehicle_motion, negative in -x), acting down on the deck
+ * instantaneous velocity from vbi_vehicle_motion, negative in -x, varying
+ * under an acceleration or a speed profile), acting down on the deck
  * and up on the axle; under compression_only F_c = max(0, ...). With
  * r_c = [N_c; -e_a] (so r_c^T x = w_c - z_a) and Newmark's
  * xdot_{n+1} = a1 (x_{n+1} - x_n) - xdot_n, F_c = beta_c + g_c^T x_{n+1} with
@@ -11,7 +12,12 @@
  *   g_c    = (k_t + a1 c_t) r_c + c_t v [N'_c; 0],
  * and each step solves (A0 + sum_active r_c g_c^T) x_{n+1} = b0 - sum r_c beta_c.
  * The low-rank contact terms are applied with the Sherman–Morrison–Woodbury
- * identity (Golub & Van Loan 2013, eq. 2.1.4) on the columns z_c = A0^{-1} r_c. */
+ * identity (Golub & Van Loan 2013, eq. 2.1.4) on the columns z_c = A0^{-1} r_c.
+ * The tyre acts on the relative displacement and velocity only, so the
+ * deck under the moving contact is differentiated once in time,
+ * d/dt w(x_c(t), t) = dw/dt + v dw/dx: no v^2 d2w/dx2 or a dw/dx term, which
+ * would come from a contact that follows the deck's acceleration (a wheel
+ * rigidly on the deck); the acceleration enters through v(t) alone. */
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>

@@ -186,6 +186,15 @@ static vbi_status check_case(vbi_sim *s, const vbi_model *model, vbi_error *err)
                                  "output.points.%d: must lie on the bridge, 0 to %.17g m (got "
                                  "%.17g)",
                                  i, L, an->points[i]);
+    for (int i = 0; i < c->n_vehicles; i++) {
+        char key[64];
+        vbi_status st = vbi_vehicle_motion_check(&c->vehicles[i], L, key, sizeof key, err);
+        if (st) {
+            const char *vk = c->vehicles[i].key[0] ? c->vehicles[i].key : "vehicle";
+            vbi_error_prefix(err, "%s.%s: ", vk, key);
+            return st;
+        }
+    }
     const double t_exit = solve_exit_time(c, L);
     const double t_end = t_exit + an->free_vibration;
     const double steps_f = ceil(t_end / s->dt - 1e-9);
@@ -226,6 +235,24 @@ static void prepare_responses(vbi_sim *s)
         s->ops->prepare_responses(s);
 }
 
+/* The inertial pitching moments of the vehicles' accelerations at t (m a h
+ * on each body with a height: vbi_vehicle_inertial_loads) added to the
+ * vehicle part fv of a load vector. Nothing for vehicles without heights. */
+static void add_inertial_loads(const vbi_sim *s, double t, double *fv)
+{
+    for (int i = 0; i < s->n_veh; i++) {
+        const vbi_vehicle *v = s->veh[i];
+        int any = 0;
+        for (int b = 0; b < v->params.n_bodies; b++)
+            any |= v->params.bodies[b].height > 0 && v->pitch_dof[b] >= 0;
+        if (!any)
+            continue;
+        vbi_motion m;
+        vbi_vehicle_motion(&v->params, s->b->length, t, &m);
+        vbi_vehicle_inertial_loads(v, m.path_acceleration, fv + s->veh_off[i]);
+    }
+}
+
 /* Initial state: vehicles at rest in static equilibrium on the road at
  * their start positions, the bridge at rest and undeformed; if a vehicle
  * already stands on the bridge, the bridge's initial acceleration
@@ -249,6 +276,9 @@ static vbi_status initial_state(vbi_sim *s, vbi_error *err)
             Kt[q + (size_t)q * s->nv] += ci->kt;
             rhs[q] += ci->kt * ci->rho;
         }
+        /* a vehicle accelerating from t = 0 starts in equilibrium under its
+         * inertial pitching moments too (the steady pitch of braking) */
+        add_inertial_loads(s, 0.0, rhs);
         lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', s->nv, Kt, s->nv);
         if (info == 0)
             LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', s->nv, 1, Kt, s->nv, rhs, s->nv);
@@ -331,7 +361,7 @@ vbi_status vbi_sim_create(const vbi_case *c, const vbi_model *model, const vbi_r
 /* ---- one step -------------------------------------------------------------------- */
 
 /* b0 = history terms of bridge and vehicles (the loads follow in contact.c). */
-static void step_rhs(vbi_sim *s, int vehicles_on)
+static void step_rhs(vbi_sim *s, double t, int vehicles_on)
 {
     const int lo = solve_first_live(s);
     memset(s->b0 + lo, 0, sizeof(double) * (size_t)(s->n - lo));
@@ -349,6 +379,7 @@ static void step_rhs(vbi_sim *s, int vehicles_on)
         for (int qr = 0; qr < s->nv; qr++)
             bv[qr] += s->Mv[qr + (size_t)qc * s->nv] * s->t1[qc] +
                       s->Cv[qr + (size_t)qc * s->nv] * s->t2[qc];
+    add_inertial_loads(s, t, bv);
 }
 
 /* y = A0^{-1} b0 (block-diagonal: bridge ops, the vehicles' inverse). */
@@ -410,7 +441,7 @@ static vbi_status step_once(vbi_sim *s, vbi_error *err)
         for (int i = 0; i < s->nc; i++)
             s->bridge_live |= s->ct[i].m > 0;
     }
-    step_rhs(s, vehicles_on);
+    step_rhs(s, t, vehicles_on);
     const int na = vehicles_on ? solve_contacts_load(s) : 0;
     step_free_solution(s, vehicles_on);
     if (vehicles_on)
@@ -602,11 +633,7 @@ vbi_status vbi_case_road_range(const vbi_case *c, double *x_from, double *x_to, 
      * metre (more only for absurdly coarse steps) so that the range, and with
      * it the random profile, does not change with the speed: a speed scan
      * runs every speed over the same road. */
-    double vmax = 0;
-    for (int i = 0; i < c->n_vehicles; i++)
-        vmax = fmax(vmax, c->vehicles[i].speed);
-    const double margin = fmax(1.0, 2 * vmax * c->analysis.dt) +
-                          (c->road.spacing > 0 ? c->road.spacing : VBI_ROAD_DEFAULT_SPACING);
+    const double margin = vbi_case_road_margin(c);
     *x_from = lo - margin;
     *x_to = hi + margin;
     return VBI_OK;

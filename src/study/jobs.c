@@ -44,8 +44,16 @@ void vbi_job_describe(const vbi_job *job, char *buf, size_t size)
 vbi_status vbi_job_apply(const vbi_job *job, vbi_case *c, vbi_error *err)
 {
     if (isfinite(job->speed))
-        for (int v = 0; v < c->n_vehicles; v++)
+        for (int v = 0; v < c->n_vehicles; v++) {
+            /* a speed profile gives the speeds: a scan has nothing to set */
+            if (c->vehicles[v].n_speed_points > 0)
+                return vbi_error_set(err, VBI_EINVAL,
+                                     "%s.speed_profile: a speed scan sets every vehicle's "
+                                     "speed, and this vehicle's speeds come from its speed "
+                                     "profile: remove the profile (an acceleration may stay)",
+                                     c->vehicles[v].key[0] ? c->vehicles[v].key : "vehicle");
             c->vehicles[v].speed = job->speed;
+        }
     if (job->realization < 0)
         return VBI_OK;
     /* Realisation i of a study: the derived seed of the README, applied to

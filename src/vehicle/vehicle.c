@@ -24,6 +24,43 @@ void vbi_vehicle_destroy(vbi_vehicle *v)
 static int nonneg(double x) { return isfinite(x) && x >= 0; }
 static int positive(double x) { return isfinite(x) && x > 0; }
 
+/* speed, acceleration, speed profile (whether the vehicle gets off the
+ * bridge needs the bridge: vbi_vehicle_motion_check) */
+static vbi_status validate_motion(const vbi_vehicle_params *p, vbi_error *err)
+{
+    if (!isfinite(p->acceleration))
+        return vbi_error_set(err, VBI_EINVAL,
+                             "acceleration: must be a finite number in m/s^2 (got %.17g)",
+                             p->acceleration);
+    if (p->n_speed_points < 0 || p->n_speed_points > VBI_MAX_SPEED_POINTS)
+        return vbi_error_set(err, VBI_EINVAL, "speed_profile: 1 to %d points (got %d)",
+                             VBI_MAX_SPEED_POINTS, p->n_speed_points);
+    if (p->n_speed_points == 0) {
+        if (!positive(p->speed))
+            return vbi_error_set(err, VBI_EINVAL,
+                                 "speed: must be a positive speed (got %.17g m/s)", p->speed);
+        return VBI_OK;
+    }
+    if (p->acceleration != 0)
+        return vbi_error_set(err, VBI_EINVAL,
+                             "acceleration: give either an acceleration or a speed profile, "
+                             "not both");
+    for (int i = 0; i < p->n_speed_points; i++) {
+        const vbi_speed_point *q = &p->speed_points[i];
+        if (!nonneg(q->speed))
+            return vbi_error_set(err, VBI_EINVAL,
+                                 "speed_profile.%d.speed_kmh: must be a speed >= 0 (got %.17g "
+                                 "km/h)",
+                                 i, q->speed * 3.6);
+        if (!isfinite(q->x) || (i > 0 && !(q->x > p->speed_points[i - 1].x)))
+            return vbi_error_set(err, VBI_EINVAL,
+                                 "speed_profile.%d.x: positions must increase (got %.17g m after "
+                                 "%.17g m)",
+                                 i, q->x, i > 0 ? p->speed_points[i - 1].x : NAN);
+    }
+    return VBI_OK;
+}
+
 static vbi_status validate(const vbi_vehicle_params *p, vbi_error *err)
 {
     if (p->n_axles < 1 || p->n_axles > VBI_MAX_AXLES)
@@ -48,6 +85,10 @@ static vbi_status validate(const vbi_vehicle_params *p, vbi_error *err)
                                  i, b->pitch_inertia);
         if (!isfinite(b->x))
             return vbi_error_set(err, VBI_EINVAL, "bodies.%d.x: must be a finite position in m", i);
+        if (!nonneg(b->height))
+            return vbi_error_set(err, VBI_EINVAL,
+                                 "bodies.%d.height: must be a height >= 0 m (got %.17g)", i,
+                                 b->height);
     }
     double xmin = INFINITY;
     for (int i = 0; i < p->n_axles; i++) {
@@ -114,15 +155,39 @@ static vbi_status validate(const vbi_vehicle_params *p, vbi_error *err)
         return vbi_error_set(err, VBI_EINVAL,
                              "axle_load_kN: must be a positive load in kN (got %.17g)",
                              p->axle_load / 1e3);
-    if (!positive(p->speed))
-        return vbi_error_set(err, VBI_EINVAL, "speed: must be a positive speed (got %.17g m/s)",
-                             p->speed);
+    vbi_status st = validate_motion(p, err);
+    if (st)
+        return st;
     if (!isfinite(p->start) || p->start < 0)
         return vbi_error_set(err, VBI_EINVAL,
                              "start: must be a distance >= 0 m before the left abutment (got "
                              "%.17g): the bridge is unloaded at t = 0",
                              p->start);
     return VBI_OK;
+}
+
+/* The inertial pitching moment of a body accelerating at a along the
+ * direction of travel. In the body's frame the d'Alembert force -m a acts
+ * at its centre of mass, h above the axles, where the horizontal forces
+ * that accelerate it (suspension links, tyres) act; the couple of the two
+ * is m a h, and with the direction of travel pointing to the front (the
+ * vehicle frame's -x) and theta positive nose-up it turns the nose up when
+ * a > 0 (squat) and down under braking (dive): a horizontal force F toward
+ * the front applied h below the centre of mass has the moment +h F about it
+ * in the nose-up sense, and F = m a (Gillespie, Fundamentals of Vehicle
+ * Dynamics, SAE 1992, ch. 2, the longitudinal load transfer W a h /(g L)
+ * this couple produces on a two-axle vehicle). */
+int vbi_vehicle_inertial_loads(const vbi_vehicle *v, double a, double *f)
+{
+    int any = 0;
+    for (int i = 0; i < v->params.n_bodies; i++) {
+        const vbi_body_params *b = &v->params.bodies[i];
+        if (b->height > 0 && v->pitch_dof[i] >= 0) {
+            f[v->pitch_dof[i]] += b->mass * a * b->height;
+            any = 1;
+        }
+    }
+    return any;
 }
 
 /* K += k t t^T for a sparse t given by (index, coefficient) pairs; -1 skipped. */
