@@ -454,6 +454,24 @@ static long check_interrupted_line(const char *errp, const char *log, long nj)
     return n;
 }
 
+/* The MPI rank of vbi-mpi process pid (OMPI_COMM_WORLD_RANK in its
+ * environment), or -1. */
+static int rank_of(pid_t pid)
+{
+    char path[64], env[1 << 15];
+    snprintf(path, sizeof path, "/proc/%ld/environ", (long)pid);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    const size_t n = fread(env, 1, sizeof env - 1, f);
+    fclose(f);
+    env[n] = '\0';
+    for (size_t i = 0; i < n; i += strlen(env + i) + 1)
+        if (!strncmp(env + i, "OMPI_COMM_WORLD_RANK=", 21))
+            return atoi(env + i + 21);
+    return -1;
+}
+
 /* The interrupted directory resumed on two ranks: every logged case reused,
  * the files of one uninterrupted thread (in `ref`). */
 static void check_resumes(const char *sets, const char *dir, long n, const char *ref)
@@ -475,7 +493,9 @@ static void check_resumes(const char *sets, const char *dir, long n, const char 
  * long again, and exits 1 itself; the ranks stop the same way (a case here
  * takes tens of milliseconds, well within that second). Both resume to the
  * uninterrupted files. The second run is longer (252 cases of a finer step,
- * some seconds on two ranks): it must outlast mpirun's second of delay. */
+ * some seconds on two ranks): it must outlast mpirun's second of delay.
+ * Last, SIGTERM to rank 1 alone: it tells rank 0 with its next request, and
+ * rank 0 stops and reports as if it had the signal itself. */
 static void test_interrupted_run(void)
 {
     static const char *const sets_of[2] = {
@@ -483,9 +503,9 @@ static void test_interrupted_run(void)
         "--set analysis.dt=0.0002 --set road.approach_length=100 --set analysis.free_vibration=1 "
         "--set study.realizations=12"};
     const long nj_of[2] = {STUDY_NJ, 7 * 3 * 12};
-    const char *const how[2] = {"ranks", "mpirun"};
-    for (int k = 0; k < 2; k++) {
-        const char *sets = sets_of[k];
+    const char *const how[3] = {"ranks", "mpirun", "rank1"};
+    for (int k = 0; k < 3; k++) {
+        const char *sets = sets_of[k == 1];
         char ref[400];
         snprintf(ref, sizeof ref, "%s/kill_ref", tmp); /* test_killed_run_resumes's */
         if (k == 1) {
@@ -515,13 +535,17 @@ static void test_interrupted_run(void)
         if (k == 0)
             for (int i = 0; i < nr; i++)
                 kill(ranks[i], SIGTERM);
-        else if (running)
+        else if (k == 2)
+            for (int i = 0; i < nr; i++)
+                if (rank_of(ranks[i]) == 1)
+                    kill(ranks[i], SIGTERM);
+        if (k == 1 && running)
             kill(pid, SIGINT);
         if (running)
             wait_end(pid, &status, ranks, nr);
         CHECK(WIFEXITED(status));
-        CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, k == 0 ? 143 : 1);
-        const long n = check_interrupted_line(errp, log, nj_of[k]);
+        CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, k == 1 ? 1 : 143);
+        const long n = check_interrupted_line(errp, log, nj_of[k == 1]);
         if (n >= 1)
             check_resumes(sets, dir, n, ref);
     }

@@ -10,7 +10,6 @@
 #include "cli/cli.h"
 
 static volatile sig_atomic_t stop_signal;
-static struct sigaction old_int, old_term;
 static int armed;
 
 static void on_signal(int sig)
@@ -21,6 +20,8 @@ static void on_signal(int sig)
         stop_signal = sig;
 }
 
+/* Armed until the command returns: a signal that comes after the last case
+ * started changes nothing (the run completes and its files are written). */
 void cli_interrupt_arm(void)
 {
     if (armed)
@@ -32,18 +33,9 @@ void cli_interrupt_arm(void)
     /* a system call of a running case (a write of the log) is restarted,
      * not failed with EINTR */
     sa.sa_flags = SA_RESTART;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
     armed = 1;
-}
-
-void cli_interrupt_disarm(void)
-{
-    if (!armed)
-        return;
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
-    armed = 0;
 }
 
 volatile sig_atomic_t *cli_interrupt_flag(void) { return &stop_signal; }
