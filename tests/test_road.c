@@ -267,10 +267,10 @@ static void test_fft_equals_direct_sum(void)
     free(ph);
 }
 
-/* vbi_road_c2r against FFTW's c2r (the transform it replaced, an
- * independent implementation), on lengths with every radix it has: powers
- * of 2 and 4, odd parts 3, 5, 7, a prime above 7 (11, 13 and 61: the
- * generic odd butterfly), n = 2 and the seed case's 16464 = 2^4 3 7^3;
+/* vbi_road_c2r (FFTW's HC2R on the halfcomplex packing of Y) against FFTW's
+ * c2r (another of FFTW's algorithms: a check of the packing and of the
+ * conventions), on lengths with radices 2, 4, 3, 5, 7, primes above 7 (11,
+ * 13, 61, 67), n = 2 and the seed case's 16464 = 2^4 3 7^3;
  * Hermitian spectra with nonzero imaginary parts at 0 and n/2 (which both
  * ignore). Tolerance: both are sums of n terms by different orders of
  * operations, round-off about eps log2(n) sum|Y|; 1e-14 sum|Y| is that with
@@ -279,7 +279,7 @@ static void test_fft_equals_direct_sum(void)
 static void test_c2r_against_fftw(void)
 {
     static const size_t ns[] = {2, 4, 6, 8, 10, 14, 16, 22, 26, 30, 42, 64, 98, 122, 250,
-                                1680, 2048, 4374, 8820, 16464};
+                                134, 1680, 2048, 4374, 8820, 16464};
     vbi_rng rng;
     vbi_rng_seed(&rng, 0xf0f0);
     for (size_t t = 0; t < sizeof ns / sizeof ns[0]; t++) {
@@ -311,7 +311,6 @@ static void test_c2r_against_fftw(void)
     double Y[70][2] = {{0}}, out[140];
     CHECK_INT(vbi_road_c2r(7, Y, out), -1);   /* odd */
     CHECK_INT(vbi_road_c2r(0, Y, out), -1);
-    CHECK_INT(vbi_road_c2r(134, Y, out), -1); /* 2 x 67: a prime above 64 */
 }
 
 static void test_variance_full_period(void)

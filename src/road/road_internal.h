@@ -56,9 +56,10 @@ void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
 
 /* out[j] = sum_{k=0}^{n-1} Y_k e^{+2 pi i j k/n}, j < n, for even n and
  * Hermitian Y given as Y[0..n/2] ({re, im}; the imaginary parts of Y_0 and
- * Y_{n/2} ignored): FFTW's unnormalised c2r, without a planner (fft.c).
- * Y is overwritten (as by FFTW's c2r); out must not overlap it. Returns 0,
- * -1 for an odd n or one with a prime factor above 64, -2 out of memory. */
+ * Y_{n/2} ignored): the unnormalised c2r, computed by FFTW's HC2R, whose
+ * plans cost a fraction of c2r's (fft.c). Y is not changed; out must not
+ * overlap it. Returns 0, -1 for an odd or zero n, -2 when memory or a plan
+ * is not had. */
 int vbi_road_c2r(size_t n, double (*Y)[2], double *out);
 
 /* The n_fft samples z_j (m), j = 0..n_fft-1, of the line sum of

@@ -155,15 +155,12 @@ vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double wav
     spec[half][0] = amp[half] * cos(phase[half]);
     spec[half][1] = 0.0;
 
-    /* spec is scratch from here on (overwritten, as by FFTW's c2r) */
     const int rc = vbi_road_c2r(n_fft, spec, z);
     if (rc)
         st = rc == -2 ? vbi_error_set(err, VBI_ENOMEM,
                                       "road: out of memory for a %zu-point transform", n_fft)
                       : vbi_error_set(err, VBI_EINVAL,
-                                      "road: no transform of %zu points (odd, or a prime "
-                                      "factor above 64)",
-                                      n_fft);
+                                      "road: no transform of %zu points (odd)", n_fft);
 
 done:
     vbi_free(spec);
