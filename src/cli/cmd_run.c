@@ -26,8 +26,15 @@ static void print_table(const vbi_case *c, const vbi_results *r)
     for (int j = 0; j < bp->n_spans; j++)
         L += bp->span_length[j];
     const vbi_vehicle_params *v = &c->vehicles[0];
-    printf("vbi run: %s at %.4g km/h%s over %.4g m (%d span%s); %s",
-           v->name[0] ? v->name : "vehicle", v->speed * 3.6,
+    /* a speed that changes: the speed at t = 0 and how it changes */
+    char how[64] = "";
+    if (v->n_speed_points > 0)
+        snprintf(how, sizeof how, " (at t = 0; a speed profile)");
+    else if (v->acceleration != 0)
+        snprintf(how, sizeof how, " (at t = 0; %s at %.4g m/s^2)",
+                 v->acceleration < 0 ? "braking" : "accelerating", fabs(v->acceleration));
+    printf("vbi run: %s at %.4g km/h%s%s over %.4g m (%d span%s); %s",
+           v->name[0] ? v->name : "vehicle", v->speed * 3.6, how,
            c->n_vehicles > 1 ? " (the first of several)" : "", L, bp->n_spans, bp->n_spans > 1 ? "s" : "",
            r->solver == VBI_SOLVER_FEM ? "fem" : "modal");
     if (r->solver == VBI_SOLVER_MODAL)
