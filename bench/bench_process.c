@@ -8,7 +8,10 @@
  *           here, not in a process that already ran for a while);
  *   goal 6: `vbi run` of the seed case against the process floor
  *           `vbi --version`, CPU time, the same binary (wall time beside).
- * The 1-minute load average is printed with each: the machine is shared. */
+ * Ratios of CPU times are the median over the pairs of A's over B's (one
+ * lucky fast run of either does not decide them); the speed-up is the ratio
+ * of the minima (what two cores can do). The 1-minute load average is
+ * printed with each: the machine is shared. */
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -67,14 +70,18 @@ static cost spawn(const char *const args[])
     return c;
 }
 
-/* Minimum and median of A and B over n interleaved pairs. */
+/* Minimum and median of A and B over n interleaved pairs, and the median
+ * of the pairs' CPU-time ratios. */
 typedef struct {
     double wall_min, cpu_min, wall_med, cpu_med;
+    double cpu_ratio_med; /* median over the pairs of this CPU time / the other's */
 } summary;
 
 static void pair(const char *const a[], const char *const b[], int n, summary *sa, summary *sb)
 {
-    double *w[2], *u[2];
+    double *w[2], *u[2], *q = malloc(sizeof(double) * (size_t)n);
+    if (!q)
+        exit(1);
     for (int k = 0; k < 2; k++) {
         w[k] = malloc(sizeof(double) * (size_t)n);
         u[k] = malloc(sizeof(double) * (size_t)n);
@@ -89,7 +96,11 @@ static void pair(const char *const a[], const char *const b[], int n, summary *s
         u[0][i] = ca.cpu;
         w[1][i] = cb.wall;
         u[1][i] = cb.cpu;
+        q[i] = ca.cpu / cb.cpu;
     }
+    sa->cpu_ratio_med = bench_median(q, n);
+    sb->cpu_ratio_med = 1 / sa->cpu_ratio_med;
+    free(q);
     summary *s[2] = {sa, sb};
     for (int k = 0; k < 2; k++) {
         s[k]->wall_med = bench_median(w[k], n); /* sorts */
@@ -119,7 +130,9 @@ int main(void)
     pair(run, off, 30, &a, &b);
     show("without --out", &a);
     show("with output.histories=false", &b);
-    bench_figure("run_without_out_vs_histories_off", a.cpu_min / b.cpu_min, "x", "<=", 1.10);
+    printf("  CPU-time ratio: median over the pairs %.3f, of the minima %.3f\n", a.cpu_ratio_med,
+           a.cpu_min / b.cpu_min);
+    bench_figure("run_without_out_vs_histories_off", a.cpu_ratio_med, "x", "<=", 1.10);
 
     printf("\nthe process floor (load %.2f)\n", bench_load());
     const char *ver[] = {cli, "--version", NULL};
@@ -130,8 +143,10 @@ int main(void)
      * the process is single-threaded, so on an idle machine it is its wall
      * time less the waits, and on a shared one it is not inflated by the
      * time spent waiting for a core. */
-    printf("  wall-time ratio %.2f (of the minima)\n", a.wall_min / b.wall_min);
-    bench_figure("run_seed_vs_process_floor", a.cpu_min / b.cpu_min, "x", "<=", 2.5);
+    printf("  CPU-time ratio: median over the pairs %.3f, of the minima %.3f; wall-time ratio of "
+           "the minima %.3f\n",
+           a.cpu_ratio_med, a.cpu_min / b.cpu_min, a.wall_min / b.wall_min);
+    bench_figure("run_seed_vs_process_floor", a.cpu_ratio_med, "x", "<=", 2.5);
 
     printf("\n121-speed scan of the seed case, whole process (load %.2f)\n", bench_load());
     const char *s1[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "1", NULL};

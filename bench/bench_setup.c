@@ -71,6 +71,29 @@ static int child(int phases)
     return 0;
 }
 
+/* The cross-check in one fresh process: reading the configuration plus
+ * vbi_run's own set-up clock (r.setup_s, wall time up to the first step,
+ * recorder included), as `vbi run` reports it. */
+static int child_run(void)
+{
+    vbi_blas_single_thread();
+    vbi_error e;
+    const double w0 = bench_now();
+    vbi_doc *d;
+    vbi_case c;
+    if (vbi_doc_load("configs/seed.json", &d, &e) || vbi_doc_to_case(d, &c, &e))
+        fail(&e);
+    const double w1 = bench_now();
+    vbi_results r;
+    if (vbi_run(&c, NULL, NULL, &r, &e))
+        fail(&e);
+    printf("%.9f %.9f\n", w1 - w0 + r.setup_s, r.setup_s);
+    vbi_results_free(&r);
+    vbi_case_free(&c);
+    vbi_doc_destroy(d);
+    return 0;
+}
+
 /* Run this program with `arg` and read `rows` pairs of numbers. */
 static void run_child(const char *self, const char *arg, int rows, double *cpu, double *wall)
 {
@@ -96,11 +119,14 @@ int main(int argc, char **argv)
         return child(0);
     if (argc > 1 && !strcmp(argv[1], "--child-phases"))
         return child(1);
+    if (argc > 1 && !strcmp(argv[1], "--child-run"))
+        return child_run();
     enum { REPS = 25 };
-    double cpu[REPS], wall[REPS], pc[PH_N][REPS], pw[PH_N][REPS];
+    double cpu[REPS], wall[REPS], pc[PH_N][REPS], pw[PH_N][REPS], rw[REPS], rs[REPS];
     const double load = bench_load();
     for (int r = 0; r < REPS; r++) {
         run_child(argv[0], "--child", 1, &cpu[r], &wall[r]);
+        run_child(argv[0], "--child-run", 1, &rw[r], &rs[r]);
         double c4[PH_N], w4[PH_N];
         run_child(argv[0], "--child-phases", PH_N, c4, w4);
         for (int p = 0; p < PH_N; p++) {
@@ -119,6 +145,10 @@ int main(int argc, char **argv)
         printf("    %-34s CPU min %.3f ms (median %.3f)\n", phase_name[p], 1e3 * pc[p][0], 1e3 * m);
         (void)pw;
     }
+    const double rwm = bench_median(rw, REPS), rsm = bench_median(rs, REPS);
+    printf("  cross-check, vbi_run's own clock: configuration + setup_s wall min %.3f ms "
+           "(median %.3f), setup_s alone min %.3f ms (median %.3f)\n",
+           1e3 * rw[0], 1e3 * rwm, 1e3 * rs[0], 1e3 * rsm);
     bench_figure("setup_seed_ms", 1e3 * cpu[0], "ms", "<=", 3.0);
     return 0;
 }
