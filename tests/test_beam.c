@@ -633,6 +633,7 @@ static void test_locate_near(void)
                     const int ra = vbi_bridge_locate(b, x, side, &a);
                     const int rc = vbi_bridge_locate_near(b, x, side, starts[k], &c);
                     CHECK_INT(rc, ra);
+                    memcpy(c.d2N, a.d2N, sizeof c.d2N); /* not computed by _near */
                     CHECK(!memcmp(&a, &c, sizeof a));
                     checked += ra;
                 }

@@ -123,7 +123,8 @@ typedef struct vbi_locator {
 int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc);
 /* The same, searching from element `near` (any value; the element found
  * last for a point that moves a little each step, where the walk is a step
- * or two instead of a bisection). The same result as vbi_bridge_locate. */
+ * or two instead of a bisection), without the curvatures: the same result
+ * as vbi_bridge_locate except that d2N is left as it was. */
 int vbi_bridge_locate_near(const vbi_bridge *b, double x, int side, int near, vbi_locator *loc);
 
 /* A vertical point load (N, positive up) at x (m from the left abutment). */

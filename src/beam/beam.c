@@ -497,7 +497,7 @@ static int element_near(const vbi_bridge *b, double x, int side, int near, doubl
     return e;
 }
 
-static int locate_in(const vbi_bridge *b, int e, double s, vbi_locator *loc)
+static int locate_in(const vbi_bridge *b, int e, double s, int curvature, vbi_locator *loc)
 {
     if (e < 0)
         return 0;
@@ -506,7 +506,7 @@ static int locate_in(const vbi_bridge *b, int e, double s, vbi_locator *loc)
     loc->s = s;
     for (int k = 0; k < 4; k++)
         loc->dofs[k] = b->dof[2 * e + k];
-    vbi_beam_shape(loc->le, s, loc->N, loc->dN, loc->d2N);
+    vbi_beam_shape(loc->le, s, loc->N, loc->dN, curvature ? loc->d2N : NULL);
     return 1;
 }
 
@@ -514,14 +514,14 @@ int vbi_bridge_locate(const vbi_bridge *b, double x, int side, vbi_locator *loc)
 {
     double s = 0;
     const int e = element_at(b, x, side, &s);
-    return locate_in(b, e, s, loc);
+    return locate_in(b, e, s, 1, loc);
 }
 
 int vbi_bridge_locate_near(const vbi_bridge *b, double x, int side, int near, vbi_locator *loc)
 {
     double s = 0;
     const int e = element_near(b, x, side, near, &s);
-    return locate_in(b, e, s, loc);
+    return locate_in(b, e, s, 0, loc);
 }
 
 void vbi_bridge_load_vector(const vbi_bridge *b, const vbi_point_load *loads, int n_loads,

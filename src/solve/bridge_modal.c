@@ -14,9 +14,10 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
     s->bdiag = vbi_malloc((size_t)s->k, sizeof(double));
     s->b2xw = vbi_malloc((size_t)s->k, sizeof(double));
     s->bw2 = vbi_malloc((size_t)s->k, sizeof(double));
+    s->ibw2 = vbi_malloc((size_t)s->k, sizeof(double));
     const int nd = s->md->n_dofs;
     s->phiT = vbi_malloc((size_t)nd * (size_t)s->k, sizeof(double));
-    if (!s->bdiag || !s->b2xw || !s->bw2 || !s->phiT)
+    if (!s->bdiag || !s->b2xw || !s->bw2 || !s->ibw2 || !s->phiT)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the modal operator");
     /* the modes DOF by DOF: a contact vector reads four rows of k in a row */
     for (int j = 0; j < s->k; j++)
@@ -26,6 +27,7 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
         const double w = s->md->omega[j];
         /* phi^T C phi = alpha + beta w^2 = 2 xi w for Rayleigh damping */
         s->bw2[j] = w * w;
+        s->ibw2[j] = 1 / (w * w); /* the responses' Omega^-2: a product per step */
         s->b2xw[j] = b->rayleigh_alpha + b->rayleigh_beta * w * w;
         s->bdiag[j] = w * w + s->a1 * s->b2xw[j] + s->a0;
     }
@@ -50,24 +52,35 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
 {
     const vbi_locator *L = &c->loc;
     const int k = s->k;
-    double *restrict h = c->h, *restrict dh = c->dh;
-    for (int j = 0; j < k; j++) {
-        c->idx[j] = j;
-        h[j] = dh[j] = 0;
-    }
-    /* DOF by DOF, each adding to every mode in turn: per mode the same sum
-     * in the same order as mode by mode */
-    for (int i = 0; i < 4; i++) {
-        if (L->dofs[i] < 0)
-            continue;
-        const double *restrict row = s->phiT + (size_t)L->dofs[i] * k;
-        const double N = L->N[i], dN = L->dN[i];
-        for (int j = 0; j < k; j++) {
-            h[j] += N * row[j];
-            dh[j] += dN * row[j];
+    /* the element's free DOFs: their rows of the modes (k in a row, phiT)
+     * and Hermite values; a restrained DOF adds nothing */
+    const double *row[4];
+    double N[4], dN[4];
+    int nf = 0;
+    for (int i = 0; i < 4; i++)
+        if (L->dofs[i] >= 0) {
+            row[nf] = s->phiT + (size_t)L->dofs[i] * k;
+            N[nf] = L->N[i];
+            dN[nf++] = L->dN[i];
         }
+    /* per mode the sum over the DOFs in DOF order, as mode by mode */
+    for (int j = 0; j < k; j++) {
+        double w = 0;
+        for (int i = 0; i < nf; i++)
+            w += N[i] * row[i][j];
+        c->idx[j] = j;
+        c->h[j] = w;
     }
+    /* the slope only enters the tyre damping's convective term (gdot) */
+    if (c->ct > 0)
+        for (int j = 0; j < k; j++) {
+            double sl = 0;
+            for (int i = 0; i < nf; i++)
+                sl += dN[i] * row[i][j];
+            c->dh[j] = sl;
+        }
     c->m = k;
+    c->idx_identity = 1;
 }
 
 static vbi_status modal_contacts_setup(vbi_sim *s, vbi_error *err)
@@ -120,7 +133,7 @@ static void modal_prepare_responses(vbi_sim *s)
     const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
     const double corr = s->static_correction ? 1.0 : 0.0;
     for (int j = 0; j < s->k; j++) {
-        s->phiFs[j] = s->phiF[j] / s->bw2[j];
+        s->phiFs[j] = s->phiF[j] * s->ibw2[j];
         s->qw[j] = s->x[j] - corr * s->phiFs[j];
         s->qd[j] = s->qw[j] + be * s->xd[j];
         s->qa[j] = s->xdd[j] + al * s->xd[j] - (1 - corr) * s->phiF[j];
@@ -149,12 +162,34 @@ static void modal_site_row(vbi_sim *s, site *st, int r, int g)
     }
 }
 
-static double dot_k(int k, const double *a, const double *b)
+/* sum_j a_j b_j + c_j d_j (c, d may be NULL) in four interleaved partial
+ * sums: a response is read, never fed back into the state, so its order of
+ * summation is free, and four short chains of additions take a quarter of
+ * the latency of one long one (the site dots were a tenth of a step). */
+static double dot2_k(int k, const double *a, const double *b, const double *c, const double *d)
 {
-    double d = 0;
-    for (int j = 0; j < k; j++)
-        d += a[j] * b[j];
-    return d;
+    double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
+    int j = 0;
+    if (c) {
+        for (; j + 4 <= k; j += 4) {
+            p0 += a[j] * b[j] + c[j] * d[j];
+            p1 += a[j + 1] * b[j + 1] + c[j + 1] * d[j + 1];
+            p2 += a[j + 2] * b[j + 2] + c[j + 2] * d[j + 2];
+            p3 += a[j + 3] * b[j + 3] + c[j + 3] * d[j + 3];
+        }
+        for (; j < k; j++)
+            p0 += a[j] * b[j] + c[j] * d[j];
+    } else {
+        for (; j + 4 <= k; j += 4) {
+            p0 += a[j] * b[j];
+            p1 += a[j + 1] * b[j + 1];
+            p2 += a[j + 2] * b[j + 2];
+            p3 += a[j + 3] * b[j + 3];
+        }
+        for (; j < k; j++)
+            p0 += a[j] * b[j];
+    }
+    return (p0 + p1) + (p2 + p3);
 }
 
 /* The fields the site asks for (st->fields): the corrected path adds the
@@ -173,17 +208,12 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
     const double *rn = st->mrow, *rmk = rn + k, *rmm = rn + 2 * k, *rvk = rn + 3 * k,
                  *rvm = rn + 4 * k;
     if (f & VBI_SECTION_DEFLECTION)
-        dyn->deflection += dot_k(k, rn, s->qw);
-    *acc = f & VBI_SECTION_ACCELERATION ? dot_k(k, rn, s->xdd) : NAN;
-    double mo = 0, sh = 0;
+        dyn->deflection += dot2_k(k, rn, s->qw, NULL, NULL);
+    *acc = f & VBI_SECTION_ACCELERATION ? dot2_k(k, rn, s->xdd, NULL, NULL) : NAN;
     if (st->is_support && (f & VBI_SECTION_SHEAR))
-        for (int j = 0; j < k; j++)
-            sh += rvk[j] * s->qd[j] + rvm[j] * s->qa[j];
+        dyn->shear += dot2_k(k, rvk, s->qd, rvm, s->qa);
     if (!st->is_support && (f & VBI_SECTION_MOMENT))
-        for (int j = 0; j < k; j++)
-            mo += rmk[j] * s->qd[j] + rmm[j] * s->qa[j];
-    dyn->moment += mo;
-    dyn->shear += sh;
+        dyn->moment += dot2_k(k, rmk, s->qd, rmm, s->qa);
     solve_section_unasked(dyn, f);
     solve_section_unasked(sta, f >> 4);
 }
@@ -202,6 +232,7 @@ static void modal_release(vbi_sim *s)
     vbi_free(s->bdiag);
     vbi_free(s->b2xw);
     vbi_free(s->bw2);
+    vbi_free(s->ibw2);
     vbi_free(s->phiT);
 }
 

@@ -177,8 +177,12 @@ void solve_contacts_columns(vbi_sim *s)
 static double hdot(const contact *c, const double *h, const double *v)
 {
     double sdot = 0;
-    for (int i = 0; i < c->m; i++)
-        sdot += h[i] * v[c->idx[i]];
+    if (c->idx_identity) /* modal: every coordinate, in order */
+        for (int i = 0; i < c->m; i++)
+            sdot += h[i] * v[i];
+    else
+        for (int i = 0; i < c->m; i++)
+            sdot += h[i] * v[c->idx[i]];
     return sdot;
 }
 

@@ -57,6 +57,7 @@ void vbi_sim_destroy(vbi_sim *s)
     vbi_free(s->veh_view);
     vbi_free(s->loads);
     vbi_free(s->sloads);
+    vbi_free(s->ldofs);
     vbi_road_destroy(s->own_road);
     vbi_model_destroy(s->own_model);
     vbi_free(s);
@@ -139,6 +140,7 @@ static vbi_status alloc_state(vbi_sim *s, vbi_error *err)
         ok &= (*vk[i] = vbi_calloc(k, sizeof(double))) != NULL;
     s->loads = vbi_calloc(nc, sizeof *s->loads);
     s->sloads = vbi_calloc(nc, sizeof *s->sloads);
+    s->ldofs = vbi_calloc(nc, sizeof *s->ldofs);
     s->on = vbi_calloc(nc, sizeof *s->on);
     s->force_view = vbi_calloc(nc, sizeof(double));
     s->F0_view = vbi_calloc(nc, sizeof(double));
@@ -146,7 +148,7 @@ static vbi_status alloc_state(vbi_sim *s, vbi_error *err)
     s->lost_view = vbi_calloc(nc, sizeof(int));
     s->veh_view = vbi_calloc(nc, sizeof(int));
     s->rhs = vbi_calloc((size_t)s->b->n_dofs, sizeof(double));
-    if (!ok || !s->loads || !s->sloads || !s->on || !s->force_view || !s->F0_view ||
+    if (!ok || !s->loads || !s->sloads || !s->ldofs || !s->on || !s->force_view || !s->F0_view ||
         !s->on_view || !s->lost_view || !s->veh_view || !s->rhs)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the integrator state");
     for (int i = 0; i < s->nc; i++) {
@@ -226,6 +228,13 @@ static void prepare_responses(vbi_sim *s)
         s->sloads[n_on].force = -ci->F0;
         s->loads[n_on].N[0] = s->sloads[n_on].N[0] = ci->loc.N[0];
         s->loads[n_on].N[1] = s->sloads[n_on].N[1] = ci->loc.N[1];
+        load_dofs *ld = &s->ldofs[n_on];
+        ld->n = 0;
+        for (int k = 0; k < 4; k++)
+            if (ci->loc.dofs[k] >= 0) {
+                ld->dof[ld->n] = ci->loc.dofs[k];
+                ld->N[ld->n++] = ci->loc.N[k];
+            }
         n_on++;
     }
     s->n_on = n_on;
@@ -369,16 +378,22 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
         s->ops->history(s, s->xn, s->xd, s->xdd, s->b0);
     if (!vehicles_on || s->nv == 0)
         return;
-    double *bv = s->b0 + s->nb;
+    const int nv = s->nv;
+    double *restrict bv = s->b0 + s->nb, *restrict t1 = s->t1, *restrict t2 = s->t2;
     const double *d = s->xn + s->nb, *v = s->xd + s->nb, *a = s->xdd + s->nb;
-    for (int q = 0; q < s->nv; q++) {
-        s->t1[q] = s->a0 * d[q] + s->a2 * v[q] + a[q];
-        s->t2[q] = s->a1 * d[q] + v[q];
+    const double *restrict Mv = s->Mv, *restrict Cv = s->Cv;
+    for (int q = 0; q < nv; q++) {
+        t1[q] = s->a0 * d[q] + s->a2 * v[q] + a[q];
+        t2[q] = s->a1 * d[q] + v[q];
     }
-    for (int qc = 0; qc < s->nv; qc++)
-        for (int qr = 0; qr < s->nv; qr++)
-            bv[qr] += s->Mv[qr + (size_t)qc * s->nv] * s->t1[qc] +
-                      s->Cv[qr + (size_t)qc * s->nv] * s->t2[qc];
+    /* row by row in a register, each row's terms in column order (bv is
+     * zero here) */
+    for (int qr = 0; qr < nv; qr++) {
+        double acc = bv[qr];
+        for (int qc = 0; qc < nv; qc++)
+            acc += Mv[qr + (size_t)qc * nv] * t1[qc] + Cv[qr + (size_t)qc * nv] * t2[qc];
+        bv[qr] = acc;
+    }
     add_inertial_loads(s, t, bv);
 }
 

@@ -41,6 +41,14 @@ typedef struct site {
     double acc;
 } site;
 
+/* An on-bridge wheel load's free DOFs and their Hermite values (the
+ * restrained ones left out), for the per-site sums of a step. */
+typedef struct load_dofs {
+    int n;
+    int dof[4];
+    double N[4];
+} load_dofs;
+
 typedef struct contact {
     int vehicle, axle, global_axle;
     int dof;          /* index in x of the axle DOF; -1 for a moving force */
@@ -54,6 +62,7 @@ typedef struct contact {
     vbi_locator loc;
     int m;            /* entries of the bridge contact vector */
     int *idx;
+    int idx_identity; /* idx[p] = p (the modal path) */
     double *h, *dh;   /* bridge contact vector and its x-derivative */
     double rho, drho; /* road elevation and slope */
     double beta;
@@ -122,7 +131,7 @@ struct vbi_sim {
     int bridge_live;
     /* bridge operator */
     double *A0band, *Mchol;
-    double *bdiag, *b2xw, *bw2;
+    double *bdiag, *b2xw, *bw2, *ibw2;
     double *phiT; /* modal: n_dofs x k, row g = the k modes' values at FE DOF g */
     /* vehicles */
     int n_veh;
@@ -144,6 +153,7 @@ struct vbi_sim {
     int n_on;
     int *on;                          /* contacts on the bridge this step */
     vbi_located_load *loads, *sloads; /* on-bridge wheel loads: dynamic, static */
+    load_dofs *ldofs;                 /* and their free DOFs */
     double *phiF, *phiFs; /* Phi^T F of the wheel loads and Omega^-2 Phi^T F (modal) */
     double *qw, *qd, *qa; /* modal response vectors of the step */
     /* per-contact views for the getters */
@@ -172,9 +182,9 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
     const int nfe = s->b->n_dofs;
     double vs[4] = {0, 0, 0, 0}, vd[4] = {0, 0, 0, 0};
     for (int l = 0; l < s->n_on; l++) {
-        const vbi_locator *L = &s->ct[s->on[l]].loc;
+        const load_dofs *L = &s->ldofs[l];
         double g[4] = {0, 0, 0, 0};
-        if (L->element == st->element) {
+        if (s->sloads[l].element == st->element) {
             vbi_located_load unit = s->sloads[l];
             vbi_section own;
             const double zero[4] = {0, 0, 0, 0};
@@ -190,9 +200,8 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
                 continue;
             const double *row = st->infl + (size_t)q * nfe;
             double f = 0;
-            for (int i = 0; i < 4; i++)
-                if (L->dofs[i] >= 0)
-                    f += L->N[i] * row[L->dofs[i]];
+            for (int i = 0; i < L->n; i++)
+                f += L->N[i] * row[L->dof[i]];
             g[q] += f;
             vs[q] += g[q] * s->sloads[l].force;
             vd[q] += g[q] * s->loads[l].force;
