@@ -689,6 +689,26 @@ static void command_line(void)
              cli, path);
     CHECK_INT(sh(line), 2);
     CHECK_STR_CONTAINS(err_buf, "speed_profile");
+    /* the shipped example runs, and its description's claims hold: it
+     * leaves at 39 km/h, and 3.4 m/s^2 stops it on the bridge */
+    snprintf(line, sizeof line, "%s run configs/braking_lorry.json --json", cli);
+    CHECK_INT(sh(line), 0);
+    CHECK_STR_CONTAINS(out_buf, "\"acceleration\": -2.5");
+    vbi_case bc;
+    vbi_error be = {VBI_OK, ""};
+    vbi_doc *bd = NULL;
+    CHECK_INT(vbi_doc_load("configs/braking_lorry.json", &bd, &be), VBI_OK);
+    if (bd && !vbi_doc_to_case(bd, &bc, &be)) {
+        vbi_motion m;
+        vbi_vehicle_motion(&bc.vehicles[0], 50, vbi_vehicle_exit_time(&bc.vehicles[0], 50), &m);
+        CHECK_NEAR(m.speed * 3.6, 39, 0.5);
+        vbi_case_free(&bc);
+    }
+    vbi_doc_destroy(bd);
+    snprintf(line, sizeof line, "%s run configs/braking_lorry.json --set vehicle.acceleration=-3.4",
+             cli);
+    CHECK_INT(sh(line), 2);
+    CHECK_STR_CONTAINS(err_buf, "vehicle.acceleration: braking from 80 km/h");
     snprintf(line, sizeof line, "rm -rf %s", tmpdir);
     CHECK_INT(system(line), 0);
 }
