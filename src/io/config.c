@@ -1058,12 +1058,15 @@ static vbi_status read_codes(rd *r, const cJSON *o, vbi_analysis_params *a)
 /* ---- the whole case ----------------------------------------------------------- */
 
 /* Each vehicle's start and speed where it gives none (the approach length,
- * the analysis speed: NaN when there is none), and the check that its
- * motion takes it off the bridge (of length L). */
+ * the analysis speed: NaN when there is none; recorded in c->given), and
+ * the check that its motion takes it off the bridge (of length L). */
 static vbi_status resolve_vehicles(rd *r, vbi_case *c, double L, double approach, double speed)
 {
     for (int i = 0; i < c->n_vehicles; i++) {
         vbi_vehicle_params *v = &c->vehicles[i];
+        /* for the study's apply step: what it must derive again */
+        c->given.start_from_approach[i] = !isfinite(v->start);
+        c->given.speed_from_analysis[i] = !isfinite(v->speed) && v->n_speed_points == 0;
         if (!isfinite(v->start))
             v->start = approach;
         if (v->n_speed_points > 0) {
@@ -1226,11 +1229,6 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
     c->given.speed = has_speed ? speed : 0;
     c->given.approach_length = approach;
     c->given.daf_point_default = isnan(c->analysis.daf_point);
-    for (int i = 0; i < c->n_vehicles; i++) {
-        c->given.start_from_approach[i] = !isfinite(c->vehicles[i].start);
-        c->given.speed_from_analysis[i] =
-            !isfinite(c->vehicles[i].speed) && c->vehicles[i].n_speed_points == 0;
-    }
     TRY(resolve_vehicles(r, c, L, approach, has_speed ? speed : NAN));
     /* A profile file need only cover the wheel path: the sampling margin
      * vbi_case_road_range adds beyond it is held at the file's end values.
