@@ -1,7 +1,9 @@
 /* Cost per time step of the fem path against the number of elements (issue:
  * "cost per step must grow linearly with the number of elements"): the seed
  * case at 20 ... 800 elements, integration time only (the model is built
- * before the clock starts), median of 5 runs; the slope of log(time per step)
+ * before the clock starts; this thread's CPU time, vbi_results.integration_cpu_s, so
+ * that other processes on a shared machine do not enter), median of 5 runs; the
+ * slope of log(time per step)
  * against log(elements) is fitted by least squares. */
 #include <math.h>
 
@@ -14,7 +16,7 @@ int main(void)
     const int n = 6, reps = 5;
     double lx[6], ly[6];
     printf("fem path, seed case (class B road, 80 km/h, dt 1 ms, run-up 0, no free vibration)\n");
-    printf("elements   dofs   steps   us/step (median of %d)   steps/s\n", reps);
+    printf("elements   dofs   steps   CPU us/step (median of %d)   steps/s\n", reps);
     for (int i = 0; i < n; i++) {
         char a[64];
         snprintf(a, sizeof a, "bridge.elements_per_span=%d", nel[i]);
@@ -38,7 +40,7 @@ int main(void)
                 fprintf(stderr, "bench: %s\n", e.msg);
                 return 1;
             }
-            t[r] = res.integration_s / (double)res.steps;
+            t[r] = res.integration_cpu_s / (double)res.steps;
             steps = res.steps;
             dofs = res.bridge_dofs;
             vbi_results_free(&res);

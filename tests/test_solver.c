@@ -555,12 +555,13 @@ static void modal_all_modes_is_fem(void)
 
 /* The fem path keeps the columns A0^{-1} e_g of the element under each
  * wheel while the wheel stays in it and solves only the new ones when it
- * crosses (bridge_fem.c). Crossings of every kind against the modal path
+ * crosses, unless the wheel crosses an element in fewer than two steps,
+ * when it solves z directly (bridge_fem.c). Both against the modal path
  * with all modes, which keeps nothing (the same system in another basis, so
  * round-off agreement as in modal_all_modes_is_fem, same 1e-9): at 144 km/h
- * and dt = 0.05 s a wheel moves 2 m a step, past a whole 1.71 m element, so
- * no column carries over; at 50 km/h, dt = 1 ms, the vehicle in -x enters
- * each element over its right node; both carry a rough road. */
+ * and dt = 0.05 s a wheel moves 2 m a step, past a whole 1.71 m element
+ * (direct); at 50 km/h, dt = 1 ms, the vehicle in -x enters each element
+ * over its right node (kept columns); both on a rough road. */
 #define CROSSING_CASE \
     "{ \"bridge\": { \"spans\": [27.4], \"elements_per_span\": 16, \"EI\": 1.93e10," \
     " \"mass_per_length\": 3350, \"damping\": { \"ratio\": 0.02, \"modes\": [1, 2] } }," \

@@ -137,10 +137,19 @@ static void fem_remap_columns(vbi_sim *s, contact *c, double **dest, int *nnew)
     c->col_element = c->loc.element;
 }
 
+/* A wheel keeps its element's columns while it stays there when it takes at
+ * least this many steps to cross the element; a faster one has its z solved
+ * directly each step instead. */
+#define FEM_KEEP_STEPS 2.0
+
 /* z_c = sum_i N_i A0_bb^{-1} e_{g_i} over the element's free DOFs, from
  * columns kept while the wheel stays in the element: a wheel crosses an
- * element in many steps, so most steps solve no column at all, and the few
- * new ones of a step are solved in one banded call (nrhs > 1). */
+ * element in many steps, so most steps solve no column at all. A wheel that
+ * crosses an element in fewer than FEM_KEEP_STEPS steps (a fine mesh, a
+ * coarse step) would solve two new columns nearly every step; its z is
+ * solved directly, as before the columns were kept. A step thus solves at
+ * most one vector per contact besides y, O(n) whatever the mesh, and all
+ * of them in one banded call (nrhs > 1). */
 static void fem_contact_columns(vbi_sim *s)
 {
     const size_t nb = (size_t)s->nb;
@@ -148,8 +157,19 @@ static void fem_contact_columns(vbi_sim *s)
     int nnew = 0;
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
-        if (c->dof >= 0 && c->m && c->col_element != c->loc.element)
-            fem_remap_columns(s, c, dest, &nnew);
+        c->col_direct = 0;
+        if (c->dof >= 0 && c->m) {
+            if (c->loc.le <= FEM_KEEP_STEPS * fabs(c->velocity) * s->dt) {
+                c->col_direct = 1;
+                double *r = s->colrhs + (size_t)nnew * nb;
+                memset(r, 0, sizeof(double) * nb);
+                for (int p = 0; p < c->m; p++)
+                    r[c->idx[p]] = c->h[p];
+                dest[nnew++] = c->z;
+            } else if (c->col_element != c->loc.element) {
+                fem_remap_columns(s, c, dest, &nnew);
+            }
+        }
         if (nnew > 60 || (i == s->nc - 1 && nnew > 0)) {
             LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', s->nb, s->b->kd, nnew, s->A0band,
                                 s->b->kd + 1, s->colrhs, s->nb);
@@ -160,7 +180,7 @@ static void fem_contact_columns(vbi_sim *s)
     }
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
-        if (c->dof < 0)
+        if (c->dof < 0 || c->col_direct)
             continue;
         double *z = c->z;
         if (!c->m) {

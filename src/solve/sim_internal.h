@@ -73,6 +73,7 @@ typedef struct contact {
     int col_dof[4];
     double *col[4];   /* into colmem: 4 x nb, then a zero column */
     double *colmem;
+    int col_direct;   /* this step's z solved directly (a wheel too fast to keep columns) */
     int active;
     double force;     /* N, compression positive, 0 when airborne */
     double trial;     /* N, the force of the settled state, from the last active-set check */
