@@ -218,7 +218,9 @@ bench: all $(BENCH_BIN)
 complexity:
 	sh scripts/complexity
 
+# tests/lsan.supp: Open MPI's own allocations at exit, not vbi's.
 sanitize:
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
 	$(MAKE) test BUILD=build-sanitize OPT=-O1 \
 	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	  EXTRA_LDFLAGS="-fsanitize=address,undefined"

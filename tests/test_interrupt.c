@@ -334,12 +334,33 @@ static void interrupt_and_resume(const interrupted *c)
     CHECK(!exited); /* still running when its first case was logged */
     if (!exited) {
         kill(pid, c->sig);
-        if (c->sig2) { /* a second Ctrl-C: nothing more is needed, nothing breaks */
+        if (c->sig2) { /* a second Ctrl-C: the command ends at once, by it */
             const struct timespec soon = {0, 20000000};
             nanosleep(&soon, NULL);
             kill(pid, c->sig2);
         }
         exited = wait_bounded(pid, &status, 120);
+    }
+    if (c->sig2 && exited && WIFSIGNALED(status)) {
+        /* killed by the second signal (unless the running cases had ended
+         * and the command exited within the 20 ms between the two, which
+         * the checks below then take as a single signal): the log holds
+         * the finished cases, possibly a torn last row, and --resume
+         * completes the run to the uninterrupted one's results */
+        CHECK_INT(WTERMSIG(status), c->sig2);
+        CHECK(log_rows(log) >= 1 && log_rows(log) < c->total);
+        CHECK_INT(run("%s %s %s " SLOW " --json --threads 1 --resume --out %s", c->name, cfg,
+                      c->args, dir),
+                  0);
+        char *res = strip(out_buf);
+        CHECK(ref_json && res && !strcmp(ref_json, res));
+        char a[400], b[400];
+        snprintf(a, sizeof a, "%s/%s", ref, c->result);
+        snprintf(b, sizeof b, "%s/%s", dir, c->result);
+        CHECK(same_file(a, b));
+        free(res);
+        free(ref_json);
+        return;
     }
     CHECK(exited && WIFEXITED(status));
     if (WIFSIGNALED(status))
@@ -485,7 +506,7 @@ static void test_scan_resume_usage(void)
 #define LIB_NJ 6
 
 typedef struct raiser {
-    volatile sig_atomic_t *flag;
+    atomic_int *flag;
     long calls, raise_at; /* raise the flag at this call */
 } raiser;
 
@@ -496,7 +517,7 @@ static int raise_done(void *user, long job, const double *outputs, vbi_error *er
     (void)err;
     raiser *r = user;
     if (++r->calls == r->raise_at)
-        *r->flag = SIGINT;
+        atomic_store(r->flag, SIGINT);
     return 0;
 }
 
@@ -515,7 +536,7 @@ static void test_library_stop(void)
     }
     char out[1][VBI_OUTPUT_NAME_SIZE] = {"deflection.daf"};
     double res[LIB_NJ];
-    volatile sig_atomic_t flag = 1;
+    atomic_int flag = 1;
     long completed = -1;
     raiser r = {&flag, 0, 0};
     vbi_jobs_config jc = {&src, jobs, LIB_NJ, (const char(*)[VBI_OUTPUT_NAME_SIZE])out, 1,

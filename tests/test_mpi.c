@@ -544,7 +544,12 @@ static void test_interrupted_run(void)
         if (running)
             wait_end(pid, &status, ranks, nr);
         CHECK(WIFEXITED(status));
-        CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, k == 1 ? 1 : 143);
+        /* mpirun's own status after Ctrl-C is Open MPI's choice (1 in 4.1,
+         * not promised): any failure status; the ranks' 143 otherwise */
+        if (k == 1)
+            CHECK(WIFEXITED(status) && WEXITSTATUS(status) != 0);
+        else
+            CHECK_INT(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 143);
         const long n = check_interrupted_line(errp, log, nj_of[k == 1]);
         if (n >= 1)
             check_resumes(sets, dir, n, ref);

@@ -22,7 +22,7 @@
 #ifndef VBI_STUDY_H
 #define VBI_STUDY_H
 
-#include <signal.h>
+#include <stdatomic.h>
 #include <stdint.h>
 
 #include "vbi/case.h"
@@ -147,9 +147,11 @@ typedef struct vbi_jobs_config {
      * job starts, the running ones finish (and are reported) and the run
      * returns VBI_INTERRUPTED "interrupted after n of N cases" unless every
      * job was already done. A signal handler of the caller may set it (the
-     * library installs none); read with volatile loads from any thread.
+     * library installs none: an atomic_int is lock-free on every target vbi
+     * builds for, which C11 7.14.1.1 requires of an object a handler
+     * stores to, and it may be read from every thread without a data race).
      * NULL: never stops. */
-    const volatile sig_atomic_t *stop;
+    const atomic_int *stop;
     /* NULL, or set once the jobs have run (whatever the status) to the jobs
      * whose outputs are in results: those skipped plus those run and
      * reported; on VBI_INTERRUPTED, the n of the message. */
@@ -208,7 +210,7 @@ typedef struct vbi_study_run_opts {
     vbi_job_done_fn done;       /* each finished job (a log, progress); or NULL */
     void *user;
     const vbi_scheduler *scheduler; /* NULL: OpenMP (vbi_jobs_run)             */
-    const volatile sig_atomic_t *stop; /* cancellation, as vbi_jobs_config.stop */
+    const atomic_int *stop;     /* cancellation, as vbi_jobs_config.stop        */
     long *completed;            /* as vbi_jobs_config.completed (may be NULL)   */
 } vbi_study_run_opts;
 /* On VBI_INTERRUPTED the drivers below return no result (it is freed, as on

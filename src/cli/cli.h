@@ -48,11 +48,12 @@ void cli_set_quiet(int on);
 int cli_is_quiet(void);
 
 /* Interrupts of scan, study and sobol (interrupt.c): arm installs handlers
- * of SIGINT and SIGTERM (for the rest of the process) that only set the
- * flag to the signal's number. The flag goes to the library as the run's
- * stop (vbi_study_run_opts.stop). */
+ * of SIGINT and SIGTERM (for the rest of the process): the first signal
+ * sets the flag to its number, a second one ends the process at once (by
+ * that signal, as without a handler). The flag goes to the library as the
+ * run's stop (vbi_study_run_opts.stop). */
 void cli_interrupt_arm(void);
-volatile sig_atomic_t *cli_interrupt_flag(void);
+atomic_int *cli_interrupt_flag(void);
 /* After VBI_INTERRUPTED: "interrupted after DONE of TOTAL cases; run the
  * same command with --resume to finish" on stderr (with `logged` 0, i.e.
  * no --out: that nothing can be resumed); the exit status, 128 + the

@@ -1,23 +1,30 @@
 /* SIGINT and SIGTERM during scan, study and sobol (vbi and vbi-mpi): the
- * handler only records which signal came (a volatile sig_atomic_t store,
- * async-signal-safe); the job schedulers see the flag at the next case
- * boundary, start no new case, let the running ones finish and log them,
- * and the command then reports how far it got and exits 128 + signal. */
+ * handler records which signal came (a store to a lock-free atomic,
+ * async-signal-safe: C11 7.14.1.1, POSIX 2.4.3); the job schedulers see the
+ * flag at the next case boundary, start no new case, let the running ones
+ * finish and log them, and the command then reports how far it got and
+ * exits 128 + signal. A second signal, for a user who will not wait for a
+ * long running case, ends the process at once by that signal (signal() and
+ * raise() are async-signal-safe); the log keeps the cases finished so far
+ * and a torn last row is dropped on --resume. */
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli/cli.h"
 
-static volatile sig_atomic_t stop_signal;
+static atomic_int stop_signal;
 static int armed;
 
 static void on_signal(int sig)
 {
-    /* the first signal decides the exit status; a second one (a second
-     * Ctrl-C) changes nothing and needs nothing */
-    if (!stop_signal)
-        stop_signal = sig;
+    int none = 0;
+    /* the first signal decides the exit status */
+    if (atomic_compare_exchange_strong(&stop_signal, &none, sig))
+        return;
+    signal(sig, SIG_DFL);
+    raise(sig);
 }
 
 /* Armed until the command returns: a signal that comes after the last case
@@ -38,7 +45,7 @@ void cli_interrupt_arm(void)
     armed = 1;
 }
 
-volatile sig_atomic_t *cli_interrupt_flag(void) { return &stop_signal; }
+atomic_int *cli_interrupt_flag(void) { return &stop_signal; }
 
 int cli_interrupted(long done, long total, int logged)
 {
@@ -57,5 +64,6 @@ int cli_interrupted(long done, long total, int logged)
     /* 128 + the signal, as a shell reports a process killed by it; a rank
      * of vbi-mpi stopped by another rank's signal (no signal of its own)
      * reports SIGINT's */
-    return 128 + (stop_signal ? (int)stop_signal : SIGINT);
+    const int sig = atomic_load(&stop_signal);
+    return 128 + (sig ? sig : SIGINT);
 }

@@ -25,7 +25,7 @@ typedef struct vbi_mpi {
     /* Rank 0 writes another rank's stop value (its signal) here when that
      * rank asks to stop and the flag is still 0; NULL: nowhere. vbi-mpi
      * points it at the command's flag (the run's vbi_jobs_config.stop). */
-    volatile sig_atomic_t *stop_flag;
+    atomic_int *stop_flag;
 } vbi_mpi;
 
 /* Bind m to `comm` (after MPI_Init_thread, which provided `thread_level`). */

@@ -234,8 +234,9 @@ static void remote_stop(const vbi_mpi *m, master *ms, int value)
     omp_set_lock(&ms->lock);
     ms->stop = 1;
     omp_unset_lock(&ms->lock);
-    if (m->stop_flag && !*m->stop_flag)
-        *m->stop_flag = (sig_atomic_t)value;
+    int none = 0;
+    if (m->stop_flag)
+        atomic_compare_exchange_strong(m->stop_flag, &none, value);
 }
 
 /* Take in every waiting message and answer each request with the next job;

@@ -143,9 +143,13 @@ vbi_status vbi_jobs_report(const vbi_jobs_config *cfg, long j, const double *out
     return e.code;
 }
 
+/* A signal handler may store to the stop flag: C11 allows that only for
+ * lock-free atomics (7.14.1.1). */
+_Static_assert(ATOMIC_INT_LOCK_FREE == 2, "atomic_int must be lock-free for the stop flag");
+
 int vbi_jobs_stop_requested(const vbi_jobs_config *cfg)
 {
-    return cfg->stop && *cfg->stop != 0;
+    return cfg->stop && atomic_load_explicit(cfg->stop, memory_order_relaxed) != 0;
 }
 
 vbi_status vbi_jobs_finish(const vbi_jobs_config *cfg, long ran, vbi_error *err)
