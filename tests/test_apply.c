@@ -6,8 +6,9 @@
  * derived fields (speed from speed_kmh, EI from E and I, Gd(n0) from the
  * class and its draw, the DAF point from the spans, the vehicles' start
  * from the run-up, segment factors). Bad values give the document route's
- * messages; keys the table lacks are refused when the block is read; and a
- * study runs from a case alone, with no document left. */
+ * messages; keys the table lacks (a vehicle template, a name) are built by
+ * the document route, as before; and a study runs from a case alone, with
+ * no document left. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -356,9 +357,10 @@ static void test_errors_as_the_document_route(void)
     same_error(doc_b, v, 2, "--set: bridge.EI: must be a bending stiffness");
 }
 
-/* A block that varies a key the apply step cannot set is refused when it is
- * read, at the block's key path; unknown keys keep their message. */
-static void test_keys_refused_at_set_up(void)
+/* A block that varies a key the apply step has no setter for (a name here;
+ * a vehicle template, a road file) is accepted, and such a job's case is
+ * the document route's; unknown keys keep their message. */
+static void test_keys_by_document(void)
 {
     char text[4096];
     snprintf(text, sizeof text,
@@ -371,9 +373,25 @@ static void test_keys_refused_at_set_up(void)
         return;
     vbi_error e;
     vbi_study_params sp;
-    CHECK_INT(vbi_doc_study(d, &sp, &e), VBI_ECONFIG);
-    CHECK_STR_CONTAINS(e.msg, "case.json: study.grid.vehicle.name.0: vehicle.name: is not a key a "
-                              "study can vary");
+    CHECK_INT(vbi_doc_study(d, &sp, &e), VBI_OK);
+    vbi_case base, c, ref;
+    vbi_case_source src;
+    CHECK_INT(vbi_doc_case_source(d, &base, &src, &e), VBI_OK);
+    vbi_job job;
+    vbi_job_init(&job);
+    job.n_values = 2;
+    job.values[0] = str("vehicle.name", "b");
+    job.values[1] = num("analysis.speed_kmh", 61.5); /* one the table has, beside it */
+    CHECK_INT(src.make(&src, &job, &c, &e), VBI_OK);
+    CHECK_INT(doc_route(d, job.values, job.n_values, &ref, &e), VBI_OK);
+    CHECK(!strcmp(c.vehicles[0].name, "b"));
+    /* 61.5 km/h in m/s to the round-off of one unit conversion */
+    CHECK_NEAR(c.vehicles[0].speed, 61.5 / 3.6, 4 * 2.2e-16 * 61.5 / 3.6);
+    CHECK(!memcmp(&c.bridge, &ref.bridge, sizeof c.bridge));
+    CHECK(!memcmp(&c.vehicles[0], &ref.vehicles[0], sizeof c.vehicles[0]));
+    vbi_case_free(&c);
+    vbi_case_free(&ref);
+    vbi_case_free(&base);
     vbi_doc_destroy(d);
     snprintf(text, sizeof text,
              "%.*s, \"sobol\": { \"parameters\": [ { \"path\": \"analysis.sped_kmh\", \"min\": 20, "
@@ -487,6 +505,7 @@ static void test_case_built_by_hand(void)
     const vbi_job_value bad = num("analysis.daf_point", 30);
     CHECK_INT(vbi_case_apply(c, &bad, 1, NULL, &e), VBI_ECONFIG);
     CHECK_STR_CONTAINS(e.msg, "--set: analysis.daf_point: must lie on the bridge, 0 to 22.5 m");
+    /* without a document, a key the table lacks cannot be built */
     const vbi_job_value unknown = num("vehicle.name", 1);
     CHECK_INT(vbi_case_apply(c, &unknown, 1, NULL, &e), VBI_ECONFIG);
     CHECK_STR_CONTAINS(e.msg, "--set: vehicle.name: is not a key a study can vary");
@@ -554,7 +573,7 @@ int main(void)
     RUN(test_derived_fields);
     RUN(test_values_together);
     RUN(test_errors_as_the_document_route);
-    RUN(test_keys_refused_at_set_up);
+    RUN(test_keys_by_document);
     RUN(test_study_without_a_document);
     RUN(test_case_built_by_hand);
     RUN(test_changing_speed);

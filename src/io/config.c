@@ -1107,7 +1107,7 @@ static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, i
 {
     const int check_only = flags & DOC_CHECK_ONLY;
     memset(c, 0, sizeof *c);
-    rd rr = {doc, err, "", check_only, NULL};
+    rd rr = {doc, err, "", check_only};
     rd *r = &rr;
     vbi_status st;
     const cJSON *root = doc->root;
@@ -1308,26 +1308,6 @@ static int partner_value(const rd *r, const char *partner, double *v)
     return 1;
 }
 
-/* The case a block's values apply to, validated without its files and
- * blocks; NULL when it is invalid (its values' checks then say why) or on
- * allocation failure. */
-static vbi_case *block_base(const vbi_doc *doc)
-{
-    vbi_case *c = vbi_malloc(1, sizeof *c);
-    vbi_error e;
-    if (c && doc_to_case(doc, c, &e, DOC_CHECK_ONLY) != VBI_OK) {
-        vbi_free(c);
-        c = NULL;
-    }
-    return c;
-}
-
-static void block_base_free(vbi_case *c)
-{
-    vbi_case_free(c);
-    vbi_free(c);
-}
-
 static vbi_status check_value(rd *r, const char *path, double number, const char *string)
 {
     vbi_doc *copy = NULL;
@@ -1350,17 +1330,9 @@ static vbi_status check_value(rd *r, const char *path, double number, const char
             vbi_case_free(&c);
     }
     vbi_doc_destroy(copy);
-    if (!st) {
-        /* and one the study's apply step can set on the case (src/io/apply.c) */
-        vbi_error why;
-        if (r->base && !r->base->tried) {
-            r->base->tried = 1;
-            r->base->c = block_base(r->doc);
-        }
-        if (r->base && r->base->c && io_apply_path_check(r->base->c, path, &why))
-            return rd_fail(r, NULL, "%s: %s", path, why.msg);
-        return VBI_OK;
-    }
+    if (!st)
+        return VBI_OK; /* the apply step sets it, or the job's case is read again
+                          from the document (src/io/study_source.c) */
     /* A message about the value names --set: say where the value came from
      * instead. Anything else (no memory, an error elsewhere in the
      * document) is passed on as it is. */
@@ -1509,32 +1481,10 @@ static vbi_status read_axis(rd *r, const cJSON *v, vbi_study_axis *ax)
     return VBI_OK;
 }
 
-static vbi_status doc_study(const vbi_doc *doc, rd_base *base, vbi_study_params *s,
-                            vbi_error *err);
-static vbi_status doc_sobol(const vbi_doc *doc, rd_base *base, vbi_sobol_params *s,
-                            vbi_error *err);
-
 vbi_status vbi_doc_study(const vbi_doc *doc, vbi_study_params *s, vbi_error *err)
 {
-    rd_base base = {NULL, 0};
-    const vbi_status st = doc_study(doc, &base, s, err);
-    block_base_free(base.c);
-    return st;
-}
-
-vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err)
-{
-    rd_base base = {NULL, 0};
-    const vbi_status st = doc_sobol(doc, &base, s, err);
-    block_base_free(base.c);
-    return st;
-}
-
-static vbi_status doc_study(const vbi_doc *doc, rd_base *base, vbi_study_params *s,
-                            vbi_error *err)
-{
     memset(s, 0, sizeof *s);
-    rd rr = {doc, err, "study", 0, base};
+    rd rr = {doc, err, "study", 0};
     rd *r = &rr;
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(doc->root, "study");
     if (!o)
@@ -1599,11 +1549,10 @@ fail:
     return st;
 }
 
-static vbi_status doc_sobol(const vbi_doc *doc, rd_base *base, vbi_sobol_params *s,
-                            vbi_error *err)
+vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err)
 {
     memset(s, 0, sizeof *s);
-    rd rr = {doc, err, "sobol", 0, base};
+    rd rr = {doc, err, "sobol", 0};
     rd *r = &rr;
     const cJSON *o = cJSON_GetObjectItemCaseSensitive(doc->root, "sobol");
     if (!o)

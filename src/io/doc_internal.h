@@ -43,15 +43,7 @@ typedef struct rd {
     vbi_error *err;
     char path[VBI_PATH_SIZE];
     int no_files; /* check values only: do not read the files they name */
-    struct rd_base *base; /* study and Sobol blocks: the case their values apply to */
 } rd;
-
-/* That case, made on first use (after the block's sizes are checked, so
- * that an absurd block is refused before anything is allocated). */
-typedef struct rd_base {
-    vbi_case *c; /* NULL: not made yet, or the document is invalid */
-    int tried;
-} rd_base;
 
 size_t rd_push(rd *r, const char *key);
 size_t rd_push_index(rd *r, int i);
