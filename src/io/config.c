@@ -1323,13 +1323,29 @@ static vbi_status check_value(rd *r, const char *path, double number, const char
         !cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(copy->root, "bridge"),
                                           is_E ? "I" : "E"))
         st = vbi_doc_set_number(copy, is_E ? "bridge.I" : "bridge.E", pv, &e);
+    int taken = 1;
     if (!st) {
         vbi_case c;
         st = doc_to_case(copy, &c, &e, 1);
-        if (!st)
+        if (!st) {
+            /* the analysis speed is taken by the vehicles without a speed
+             * or speed profile of their own: with none, varying it would
+             * give every case the same result (a Sobol index of 0) */
+            if (!strcmp(path, "analysis.speed") || !strcmp(path, "analysis.speed_kmh")) {
+                taken = 0;
+                for (int i = 0; i < c.n_vehicles; i++)
+                    taken |= c.given.speed_from_analysis[i];
+            }
             vbi_case_free(&c);
+        }
     }
     vbi_doc_destroy(copy);
+    if (!st && !taken)
+        return rd_fail(r, NULL,
+                       "%s: no vehicle takes the analysis speed (each has its own speed or "
+                       "speed_profile), so varying it changes nothing: vary the vehicle's own "
+                       "key (vehicles.N.speed_kmh, or its speed_profile)",
+                       path);
     if (!st)
         return VBI_OK; /* the apply step sets it, or the job's case is read again
                           from the document (src/io/study_source.c) */
