@@ -218,9 +218,13 @@ class Exceptions(unittest.TestCase):
 
 class Threads(unittest.TestCase):
     # Long enough (~0.3 s each on one core) for the CPU clocks to be sampled.
-    CASES = [{"analysis.solver": "fem", "bridge.elements_per_span": 200},
-             {"analysis.solver": "fem", "bridge.elements_per_span": 200,
-              "analysis.speed_kmh": 61.3, "road.seed": 5}]
+    # Long enough for a few hundred 5 ms windows: at load 7-8 only a few per
+    # cent of them find both threads on a core, and the faster fem step
+    # (issue 17) had cut 200 elements to about 50 windows (2 with both).
+    CASES = [{"analysis.solver": "fem", "bridge.elements_per_span": 400,
+              "analysis.dt": 0.0002},
+             {"analysis.solver": "fem", "bridge.elements_per_span": 400,
+              "analysis.dt": 0.0002, "analysis.speed_kmh": 61.3, "road.seed": 5}]
 
     def test_two_threads_at_once(self):
         t0 = time.perf_counter()
