@@ -1,7 +1,8 @@
 /* vbi — machine-readable output: a streaming JSON writer, CSV tables, and
  * output files that appear whole or not at all.
  *
- * Numbers are written with %.17g (round-trip exact); non-finite numbers
+ * JSON numbers are written in the shortest of %.15g..%.17g that reads back
+ * as the same double, CSV numbers with %.17g (both round-trip exact); non-finite numbers
  * become JSON null (JSON has no NaN). Writers record the first stream error
  * and report it at the end, so a full disk is an error, not a short file.
  */
