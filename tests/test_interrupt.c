@@ -23,6 +23,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "files.h"
 #include "harness.h"
 #include "vbi/config.h"
 #include "vbi/study.h"
@@ -34,27 +35,6 @@ static const char *cli(void)
 {
     const char *c = getenv("VBI_CLI");
     return c && *c ? c : "build/vbi";
-}
-
-/* The file at `path` into buf (NUL-terminated); its length, or -1 when it
- * cannot be read or does not fit. */
-static long slurp(const char *path, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    const size_t n = fread(buf, 1, size - 1, f);
-    const int more = fgetc(f) != EOF;
-    fclose(f);
-    buf[n] = '\0';
-    return more ? -1 : (long)n;
-}
-
-static char *slurp_dup(const char *path)
-{
-    static char big[1 << 20];
-    return slurp(path, big, sizeof big) < 0 ? NULL : strdup(big);
 }
 
 /* Run "vbi ARGS" (a printf format) with stdout and stderr captured; the
@@ -112,23 +92,6 @@ static char *strip(const char *s)
     }
     *q = '\0';
     return d;
-}
-
-/* Complete rows of a job log: lines that start with a job index and end in
- * a newline (not the "# vbi" line, the header or a torn last line). */
-static long log_rows(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return 0;
-    long n = 0;
-    char line[8192];
-    while (fgets(line, sizeof line, f)) {
-        const size_t len = strlen(line);
-        n += line[0] >= '0' && line[0] <= '9' && len > 0 && line[len - 1] == '\n';
-    }
-    fclose(f);
-    return n;
 }
 
 static int cmp_lines(const void *a, const void *b)

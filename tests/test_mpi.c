@@ -23,6 +23,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "files.h"
 #include "harness.h"
 
 static char tmp[] = "/tmp/vbi_test_mpi_XXXXXX";
@@ -39,19 +40,6 @@ static const char *vbi_mpi(void)
 {
     const char *c = getenv("VBI_MPI");
     return c && *c ? c : NULL;
-}
-
-static long slurp(const char *path, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    const size_t n = fread(buf, 1, size - 1, f);
-    const int more = fgetc(f) != EOF;
-    fclose(f);
-    buf[n] = '\0';
-    return more ? -1 : (long)n;
 }
 
 /* Run a shell command line (printf format) with stdout and stderr captured
@@ -141,23 +129,6 @@ static int error_lines(const char *s, const char *needle)
                      p);
             n += strstr(line, needle) != NULL;
         }
-    return n;
-}
-
-/* Complete rows of a job log: lines that start with a job index and end in
- * a newline (not the header, nor a "# vbi ..." comment, nor a torn line). */
-static long log_rows(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return 0;
-    long n = 0;
-    char line[4096];
-    while (fgets(line, sizeof line, f)) {
-        const size_t len = strlen(line);
-        n += line[0] >= '0' && line[0] <= '9' && len > 0 && line[len - 1] == '\n';
-    }
-    fclose(f);
     return n;
 }
 

@@ -26,6 +26,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "files.h"
 #include "harness.h"
 #include "vbi/joblog.h"
 #include "vbi/resonance.h"
@@ -42,29 +43,6 @@ static const char *cli(void)
 }
 
 static char out_buf[1 << 20], err_buf[1 << 16];
-
-/* Read a whole file into buf (NUL-terminated); its length, or -1 if it
- * cannot be read or does not fit. */
-static long slurp(const char *path, char *buf, size_t size)
-{
-    buf[0] = '\0';
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    const size_t n = fread(buf, 1, size - 1, f);
-    const int more = fgetc(f) != EOF;
-    fclose(f);
-    buf[n] = '\0';
-    return more ? -1 : (long)n;
-}
-
-static char *slurp_dup(const char *path)
-{
-    static char big[1 << 20];
-    if (slurp(path, big, sizeof big) < 0)
-        return NULL;
-    return strdup(big);
-}
 
 /* Run "vbi ARGS" (a printf format), capture stdout and stderr; return the
  * exit status. */
