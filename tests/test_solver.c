@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "harness.h"
+#include "history.h"
 #include "vbi/config.h"
 #include "common/alloc.h"
 #include "vbi/solve.h"
@@ -54,20 +55,6 @@ static int run_ok(const char *json, vbi_results *r)
         fprintf(stderr, "run failed: %s: %s\n", vbi_status_name(st), err.msg);
     CHECK(st == VBI_OK);
     return st == VBI_OK;
-}
-
-static int column(const vbi_history *H, const char *name)
-{
-    for (int i = 0; i < H->n_cols; i++)
-        if (!strcmp(H->names[i], name))
-            return i;
-    fprintf(stderr, "no history column \"%s\"\n", name);
-    return -1;
-}
-
-static double cell(const vbi_history *H, long row, int col)
-{
-    return H->data[(size_t)row * H->n_cols + col];
 }
 
 static double ss_omega(int j, double L, double EI, double m)
