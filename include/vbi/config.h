@@ -101,9 +101,12 @@ vbi_status vbi_doc_sobol(const vbi_doc *doc, vbi_sobol_params *s, vbi_error *err
  * document validated once (the caller frees it with vbi_case_free; it must
  * outlive the source and not change while it is used), and each job's case
  * is a copy of *base with the job's values applied by vbi_case_apply: the
- * document is not read again. `doc` must outlive the source too: it names
- * the files of keys in messages. Safe to use from several threads at once
- * (nothing shared is written). */
+ * document is not read again. A job with a value vbi_case_apply has no
+ * setter for (a vehicle template by name, a road file, a name) is built
+ * from the document instead, as --set builds it. `doc` must outlive the
+ * source too: it names the files of keys in messages. Safe to use from
+ * several threads at once (nothing shared is written; the document route
+ * holds a lock). */
 vbi_status vbi_doc_case_source(const vbi_doc *doc, vbi_case *base, vbi_case_source *src,
                                vbi_error *err);
 
