@@ -218,9 +218,14 @@ bench: all $(BENCH_BIN)
 complexity:
 	sh scripts/complexity
 
-# tests/lsan.supp: Open MPI's own allocations at exit, not vbi's.
+# tests/lsan.supp: Open MPI's own allocations at exit, not vbi's. Its
+# components are dlopen'ed and closed before LeakSanitizer reports, so only
+# the slow unwinder gives their leaks a stack the suppressions can match:
+# mpirun's ranks alone get it (Open MPI's mca_base_env_list), the other tests
+# keep the fast one.
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
+	OMPI_MCA_mca_base_env_list="ASAN_OPTIONS=fast_unwind_on_malloc=0" \
 	$(MAKE) test BUILD=build-sanitize OPT=-O1 \
 	  EXTRA_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
 	  EXTRA_LDFLAGS="-fsanitize=address,undefined"

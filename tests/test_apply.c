@@ -392,6 +392,7 @@ static void test_keys_by_document(void)
     vbi_case_free(&c);
     vbi_case_free(&ref);
     vbi_case_free(&base);
+    vbi_study_params_free(&sp);
     vbi_doc_destroy(d);
     snprintf(text, sizeof text,
              "%.*s, \"sobol\": { \"parameters\": [ { \"path\": \"analysis.sped_kmh\", \"min\": 20, "
