@@ -101,15 +101,6 @@ typedef struct ap {
 /* The value as messages show it (rd_describe's form): a number in the
  * shortest of %.15g .. %.17g that reads back the same, a string quoted and
  * cut at 40 characters. */
-static void describe_number(double x, char *buf, size_t size)
-{
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(buf, size, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
-    }
-}
-
 static void describe_value(const vbi_job_value *v, char *buf, size_t size)
 {
     if (v->is_string) {
@@ -117,7 +108,7 @@ static void describe_value(const vbi_job_value *v, char *buf, size_t size)
         vbi_escape_text(v->string, strnlen(v->string, 40), s, sizeof s);
         snprintf(buf, size, "\"%s%s\"", s, strlen(v->string) > 40 ? "..." : "");
     } else {
-        describe_number(v->number, buf, size);
+        io_number_text(v->number, buf, size);
     }
 }
 
@@ -667,13 +658,13 @@ static vbi_status segment_check(const ap *a, int k)
     const double tol = 1e-12 * (x1 > 0 ? x1 : 1);
     if (!(g->to > g->from) || g->to > 1e7) {
         snprintf(path, sizeof path, "bridge.segments.%d.to", k);
-        describe_number(g->to, got, sizeof got);
+        io_number_text(g->to, got, sizeof got);
         return fail_at(a, path, got, "must be %s", "a position in m beyond from");
     }
     if (g->from >= x1 - tol || g->to > x1 + tol) {
         const int at_from = g->from >= x1 - tol;
         snprintf(path, sizeof path, "bridge.segments.%d.%s", k, at_from ? "from" : "to");
-        describe_number(at_from ? g->from : g->to, got, sizeof got);
+        io_number_text(at_from ? g->from : g->to, got, sizeof got);
         return fail_at(a, path, got,
                        "the segment must lie within one span (span %d is [%.17g, %.17g] m)", j,
                        x0, x1);
@@ -694,7 +685,7 @@ static vbi_status derive_bridge(const ap *a)
     vbi_case_given *g = &a->c->given;
     char got[64];
     if ((a->dirty & DIRTY_ELEMENTS) && (long)p->elements_per_span * p->n_spans > VBI_MAX_ELEMENTS) {
-        describe_number(p->elements_per_span, got, sizeof got);
+        io_number_text(p->elements_per_span, got, sizeof got);
         return fail_at(a, "bridge.elements_per_span", got,
                        "%d spans of this many elements exceed the limit of %d elements",
                        p->n_spans, VBI_MAX_ELEMENTS);
@@ -753,8 +744,8 @@ static vbi_status derive_road(const ap *a)
     }
     if ((a->dirty & DIRTY_BAND) && !(c->road.band[0] < c->road.band[1])) {
         char g0[64], g1[64];
-        describe_number(c->road.band[0], g0, sizeof g0);
-        describe_number(c->road.band[1], g1, sizeof g1);
+        io_number_text(c->road.band[0], g0, sizeof g0);
+        io_number_text(c->road.band[1], g1, sizeof g1);
         return fail_at(a, "road.band", NULL,
                        "must be increasing: [n1, n2] with n1 < n2 in cycles/m (got [%s, %s])",
                        g0, g1);
@@ -773,13 +764,13 @@ static vbi_status derive_motion(const ap *a)
     if (g->daf_point_default) {
         c->analysis.daf_point = c->bridge.span_length[0] / 2;
     } else if (c->analysis.daf_point > L) {
-        describe_number(c->analysis.daf_point, got, sizeof got);
+        io_number_text(c->analysis.daf_point, got, sizeof got);
         return fail_at(a, "analysis.daf_point", got, "must lie on the bridge, 0 to %.17g m", L);
     }
     for (int i = 0; i < c->analysis.n_points; i++)
         if (c->analysis.points[i] > L) {
             snprintf(path, sizeof path, "output.points.%d", i);
-            describe_number(c->analysis.points[i], got, sizeof got);
+            io_number_text(c->analysis.points[i], got, sizeof got);
             return fail_at(a, path, got, "must lie on the bridge, 0 to %.17g m", L);
         }
     for (int i = 0; i < c->n_vehicles; i++) {
@@ -792,7 +783,7 @@ static vbi_status derive_motion(const ap *a)
         for (int k = 1; k < v->n_speed_points; k++)
             if (!(v->speed_points[k].x > v->speed_points[k - 1].x)) {
                 snprintf(path, sizeof path, "%s.speed_profile.%d.x", v->key, k);
-                describe_number(v->speed_points[k].x, got, sizeof got);
+                io_number_text(v->speed_points[k].x, got, sizeof got);
                 return fail_at(a, path, got,
                                "positions must increase: this point must lie beyond the "
                                "previous one (x = %.17g m)",

@@ -1050,19 +1050,22 @@ size_t rd_push_index(rd *r, int i)
 
 void rd_pop(rd *r, size_t len) { r->path[len] = '\0'; }
 
+void io_number_text(double v, char *buf, size_t size)
+{
+    for (int prec = 15; prec <= 17; prec++) {
+        snprintf(buf, size, "%.*g", prec, v);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+}
+
 void rd_describe(const cJSON *v, char *buf, size_t size)
 {
     if (!v)
         snprintf(buf, size, "nothing");
-    else if (cJSON_IsNumber(v)) {
-        /* the shortest of %.15g .. %.17g that reads back as the same
-         * double: 0.1 shows as 0.1, not 0.10000000000000001 */
-        for (int prec = 15; prec <= 17; prec++) {
-            snprintf(buf, size, "%.*g", prec, v->valuedouble);
-            if (strtod(buf, NULL) == v->valuedouble)
-                break;
-        }
-    } else if (cJSON_IsString(v)) {
+    else if (cJSON_IsNumber(v))
+        io_number_text(v->valuedouble, buf, size);
+    else if (cJSON_IsString(v)) {
         /* the first 40 bytes, escaped (up to 4 characters each) */
         char s[4 * 40 + 1];
         vbi_escape_text(v->valuestring, strnlen(v->valuestring, 40), s, sizeof s);

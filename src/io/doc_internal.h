@@ -61,6 +61,11 @@ vbi_status rd_fail(rd *r, const cJSON *got, const char *fmt, ...)
  * characters escaped (\n, \xHH), "an array of N", "an object", "nothing" for NULL. */
 void rd_describe(const cJSON *v, char *buf, size_t size);
 
+/* A finite number in the shortest of %.15g .. %.17g that reads back as the
+ * same double: 0.1 as 0.1, not 0.10000000000000001 (messages, the JSON
+ * writer, the apply step's messages). */
+void io_number_text(double v, char *buf, size_t size);
+
 /* Check that obj is an object whose keys are all in `allowed` (NULL-ended)
  * and none repeats; suggests the nearest known key. */
 vbi_status rd_object(rd *r, const cJSON *obj, const char *const *allowed);

@@ -1,10 +1,11 @@
 /* JSON and CSV writers, atomic output files. */
 #include "vbi/output.h"
 
+#include "io/doc_internal.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -99,15 +100,8 @@ static void number_text(double v, char *buf, size_t size)
 {
     if (!isfinite(v))
         snprintf(buf, size, "null");
-    else
-        /* the shortest of %.15g .. %.17g that reads back as the same double
-         * (as rd_describe in doc.c): 0.1 is written 0.1, not
-         * 0.10000000000000001, and every number still round-trips exactly */
-        for (int prec = 15; prec <= 17; prec++) {
-            snprintf(buf, size, "%.*g", prec, v);
-            if (strtod(buf, NULL) == v)
-                break;
-        }
+    else /* round-trips exactly, in the fewest digits */
+        io_number_text(v, buf, size);
 }
 
 void vbi_jw_number(vbi_jw *w, const char *key, double v)

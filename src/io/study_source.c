@@ -101,12 +101,20 @@ static int appliable(const vbi_case *base, const vbi_job *job)
     return 1;
 }
 
+/* The job's case by the apply step, or by the document (when there is one)
+ * for a value the apply step has no setter for. */
+static vbi_status any_job_case(const vbi_case *base, const vbi_doc *doc, const vbi_job *job,
+                               vbi_case *c, vbi_error *err)
+{
+    if (doc && !appliable(base, job))
+        return job_case_by_document(doc, job, c, err);
+    return job_case(base, doc, job, c, err);
+}
+
 static vbi_status make(const vbi_case_source *src, const vbi_job *job, vbi_case *c,
                        vbi_error *err)
 {
-    if (src->ctx && !appliable(src->base, job))
-        return job_case_by_document(src->ctx, job, c, err);
-    return job_case(src->base, src->ctx, job, c, err);
+    return any_job_case(src->base, src->ctx, job, c, err);
 }
 
 vbi_status vbi_doc_job_case(const vbi_doc *doc, const vbi_job *job, vbi_case *c,
@@ -118,8 +126,7 @@ vbi_status vbi_doc_job_case(const vbi_doc *doc, const vbi_job *job, vbi_case *c,
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for a case");
     vbi_status st = vbi_doc_case_only(doc, base, err);
     if (!st) {
-        st = appliable(base, job) ? job_case(base, doc, job, c, err)
-                                  : job_case_by_document(doc, job, c, err);
+        st = any_job_case(base, doc, job, c, err);
         vbi_case_free(base);
     }
     vbi_free(base);
