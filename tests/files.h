@@ -1,6 +1,6 @@
-/* Reading the files a test's commands wrote: a whole file, strictly (for
- * comparisons: too large is an error, not a cut), and the complete rows of a
- * job log. Shared by test_study, test_interrupt and test_mpi. static inline:
+/* Running a test's commands and reading the files they wrote: a command
+ * with its output captured, a whole file, strictly (for comparisons: too
+ * large is an error, not a cut), and the complete rows of a job log. Shared by test_study, test_interrupt and test_mpi. static inline:
  * a test that uses only some of them is not warned about the others. */
 #ifndef VBI_TEST_FILES_H
 #define VBI_TEST_FILES_H
@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 /* The file at `path` into buf (NUL-terminated); its length, or -1 when it
  * cannot be read or does not fit. */
@@ -47,6 +48,22 @@ static inline long log_rows(const char *path)
     }
     fclose(f);
     return n;
+}
+
+/* Run the shell command line `line` with stdout and stderr in dir/stdout
+ * and dir/stderr, read back into out and err; its exit status, or -1 when
+ * it did not exit. *read_ok: both files were read whole. */
+static inline int capture(const char *line, const char *dir, char *out, size_t out_size,
+                          char *err, size_t err_size, int *read_ok)
+{
+    char cmd[8192], path[512];
+    snprintf(cmd, sizeof cmd, "%s >%s/stdout 2>%s/stderr", line, dir, dir);
+    const int st = system(cmd);
+    snprintf(path, sizeof path, "%s/stdout", dir);
+    *read_ok = slurp(path, out, out_size) >= 0;
+    snprintf(path, sizeof path, "%s/stderr", dir);
+    *read_ok &= slurp(path, err, err_size) >= 0;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
 #endif

@@ -51,22 +51,17 @@ static int sh(const char *fmt, ...)
     ;
 static int sh(const char *fmt, ...)
 {
-    char line[4096], cmd[8192], path[300];
+    char line[4096];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
-    snprintf(cmd, sizeof cmd, "%s >%s/stdout 2>%s/stderr", line, tmp, tmp);
-    const int st = system(cmd);
-    snprintf(path, sizeof path, "%s/stdout", tmp);
-    CHECK(slurp(path, out_buf, sizeof out_buf) >= 0);
-    snprintf(path, sizeof path, "%s/stderr", tmp);
-    CHECK(slurp(path, err_buf, sizeof err_buf) >= 0);
-    if (!WIFEXITED(st))
-        return -1;
-    if (WEXITSTATUS(st) != 0 && WEXITSTATUS(st) != 2)
-        fprintf(stderr, "%s: exit %d: %s", line, WEXITSTATUS(st), err_buf);
-    return WEXITSTATUS(st);
+    int read_ok;
+    const int st = capture(line, tmp, out_buf, sizeof out_buf, err_buf, sizeof err_buf, &read_ok);
+    CHECK(read_ok);
+    if (st != 0 && st != 2 && st != -1)
+        fprintf(stderr, "%s: exit %d: %s", line, st, err_buf);
+    return st;
 }
 
 static void write_file(const char *path, const char *text)

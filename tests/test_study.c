@@ -53,18 +53,16 @@ static int run(const char *fmt, ...)
     ;
 static int run(const char *fmt, ...)
 {
-    char args[4096], cmd[8192], path[256];
+    char args[4096], line[4200];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(args, sizeof args, fmt, ap);
     va_end(ap);
-    snprintf(cmd, sizeof cmd, "%s %s >%s/stdout 2>%s/stderr", cli(), args, tmp, tmp);
-    const int st = system(cmd);
-    snprintf(path, sizeof path, "%s/stdout", tmp);
-    CHECK(slurp(path, out_buf, sizeof out_buf) >= 0); /* output fits the buffer */
-    snprintf(path, sizeof path, "%s/stderr", tmp);
-    CHECK(slurp(path, err_buf, sizeof err_buf) >= 0);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    snprintf(line, sizeof line, "%s %s", cli(), args);
+    int read_ok;
+    const int st = capture(line, tmp, out_buf, sizeof out_buf, err_buf, sizeof err_buf, &read_ok);
+    CHECK(read_ok); /* the output fits the buffers */
+    return st;
 }
 
 static int lines(const char *s)
