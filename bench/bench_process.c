@@ -74,13 +74,15 @@ static cost spawn(const char *const args[])
  * of the pairs' CPU-time ratios. */
 typedef struct {
     double wall_min, cpu_min, wall_med, cpu_med;
-    double cpu_ratio_med; /* median over the pairs of this CPU time / the other's */
+    double cpu_ratio_med;  /* median over the pairs of this CPU time / the other's */
+    double wall_ratio_med; /* the same of the wall times */
 } summary;
 
 static void pair(const char *const a[], const char *const b[], int n, summary *sa, summary *sb)
 {
     double *w[2], *u[2], *q = malloc(sizeof(double) * (size_t)n);
-    if (!q)
+    double *qw = malloc(sizeof(double) * (size_t)n);
+    if (!q || !qw)
         exit(1);
     for (int k = 0; k < 2; k++) {
         w[k] = malloc(sizeof(double) * (size_t)n);
@@ -97,10 +99,14 @@ static void pair(const char *const a[], const char *const b[], int n, summary *s
         w[1][i] = cb.wall;
         u[1][i] = cb.cpu;
         q[i] = ca.cpu / cb.cpu;
+        qw[i] = ca.wall / cb.wall;
     }
     sa->cpu_ratio_med = bench_median(q, n);
     sb->cpu_ratio_med = 1 / sa->cpu_ratio_med;
+    sa->wall_ratio_med = bench_median(qw, n);
+    sb->wall_ratio_med = 1 / sa->wall_ratio_med;
     free(q);
+    free(qw);
     summary *s[2] = {sa, sb};
     for (int k = 0; k < 2; k++) {
         s[k]->wall_med = bench_median(w[k], n); /* sorts */
@@ -151,9 +157,15 @@ int main(void)
     printf("\n121-speed scan of the seed case, whole process (load %.2f)\n", bench_load());
     const char *s1[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "1", NULL};
     const char *s2[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "2", NULL};
-    pair(s1, s2, 5, &a, &b);
+    /* 15 pairs: the two vCPUs' speed drifts with the host's other work
+     * (the same 2-thread scan has taken 0.29-0.41 s in one minute), so the
+     * minimum needs enough draws to find the quiet moments; the median of
+     * the pairs' ratios is printed beside it. */
+    pair(s1, s2, 15, &a, &b);
     show("--threads 1", &a);
     show("--threads 2", &b);
+    printf("  speed-up: ratio of the minima %.3f, median of the pairs' wall-time ratios %.3f\n",
+           a.wall_min / b.wall_min, a.wall_ratio_med);
     printf("  load average after: %.2f (the speed-up needs two idle cores)\n", bench_load());
     bench_figure("scan121_two_thread_speedup", a.wall_min / b.wall_min, "x", ">=", 1.9);
     return 0;
