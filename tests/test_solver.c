@@ -23,6 +23,10 @@
 #include "vbi/study.h"
 #include "vbi/vehicle.h"
 
+/* src/solve/sim_internal.h: the plain path of the stepper, for
+ * shortcuts_are_bitwise */
+extern int solve_plain_steps;
+
 static const double PI = 3.14159265358979323846;
 
 /* ---- helpers ------------------------------------------------------------------- */
@@ -943,6 +947,156 @@ static void two_vehicles_superpose(void)
     vbi_results_free(&r2);
 }
 
+/* ---- the stepper's shortcuts against its plain path ------------------------------ */
+
+/* Every number of a run document but its timings, in document order. */
+typedef struct numbers_seen {
+    double v[4096];
+    int n, overflow;
+} numbers_seen;
+
+static void seen_open(void *user, const char *key, int is_array, int hidden)
+{
+    (void)user, (void)key, (void)is_array, (void)hidden;
+}
+static void seen_close(void *user) { (void)user; }
+static void seen_text(void *user, const char *key, const char *s) { (void)user, (void)key, (void)s; }
+static void seen_boolean(void *user, const char *key, int b) { (void)user, (void)key, (void)b; }
+static void seen_numbers(void *user, const char *key, const double *v, int n, const char *unit,
+                         int is_integer, int is_array)
+{
+    (void)unit, (void)is_integer, (void)is_array;
+    numbers_seen *ns = user;
+    if (key && (!strcmp(key, "time_s") || !strcmp(key, "setup_s") ||
+                !strcmp(key, "integration_s")))
+        return;
+    for (int i = 0; i < n; i++) {
+        if (ns->n == (int)(sizeof ns->v / sizeof *ns->v)) {
+            ns->overflow = 1;
+            return;
+        }
+        ns->v[ns->n++] = v[i];
+    }
+}
+
+static void document_numbers(const vbi_results *r, numbers_seen *ns)
+{
+    ns->n = ns->overflow = 0;
+    const vbi_results_visitor v = {seen_open, seen_close, seen_numbers, seen_text,
+                                   seen_boolean, ns, 0};
+    vbi_results_visit(r, &v);
+}
+
+/* The case `json` (NULL: the seed case) with `sets` applied, run on the
+ * stepper's shortcuts (the bridge skipped while at rest and unloaded, the
+ * fused free-vibration step and site responses of the modal path) and on
+ * its plain path (every coordinate integrated from step 0, each operation
+ * on its own): every number of the run document and every history cell
+ * must be bitwise the same, since the shortcuts only leave out arithmetic
+ * whose result is exactly zero or do the same arithmetic in one pass. No
+ * tolerance: a reordered sum would show here. */
+static void same_on_plain_path(const char *json, const char *const *sets)
+{
+    vbi_error err = {VBI_OK, ""};
+    vbi_doc *doc = NULL;
+    vbi_case c;
+    memset(&c, 0, sizeof c);
+    vbi_status st = json ? vbi_doc_parse(json, "case.json", ".", &doc, &err)
+                         : vbi_doc_load(NULL, &doc, &err);
+    for (int i = 0; !st && sets[i]; i++)
+        st = vbi_doc_set(doc, sets[i], &err);
+    if (!st)
+        st = vbi_doc_to_case(doc, &c, &err);
+    if (st)
+        fprintf(stderr, "case: %s\n", err.msg);
+    CHECK_INT(st, VBI_OK);
+    vbi_doc_destroy(doc);
+    if (st)
+        return;
+    vbi_results r[2];
+    static numbers_seen ns[2];
+    for (int plain = 0; plain <= 1; plain++) {
+        solve_plain_steps = plain;
+        st = vbi_run(&c, NULL, NULL, &r[plain], &err);
+        solve_plain_steps = 0;
+        if (st)
+            fprintf(stderr, "run failed: %s\n", err.msg);
+        CHECK_INT(st, VBI_OK);
+        if (st) {
+            if (plain)
+                vbi_results_free(&r[0]);
+            vbi_case_free(&c);
+            return;
+        }
+        document_numbers(&r[plain], &ns[plain]);
+    }
+    CHECK(!ns[0].overflow && ns[0].n > 50);
+    CHECK_INT(ns[1].n, ns[0].n);
+    int same = ns[0].n == ns[1].n;
+    for (int i = 0; same && i < ns[0].n; i++)
+        same = !memcmp(&ns[0].v[i], &ns[1].v[i], sizeof(double));
+    CHECK(same);
+    const vbi_history *H0 = &r[0].history, *H1 = &r[1].history;
+    CHECK_INT(H1->n_rows, H0->n_rows);
+    CHECK_INT(H1->n_cols, H0->n_cols);
+    if (H0->n_rows == H1->n_rows && H0->n_cols == H1->n_cols && H0->data)
+        CHECK(!memcmp(H0->data, H1->data,
+                      sizeof(double) * (size_t)H0->n_rows * (size_t)H0->n_cols));
+    vbi_results_free(&r[0]);
+    vbi_results_free(&r[1]);
+    vbi_case_free(&c);
+}
+
+/* A sprung two-axle lorry with tyre dashpots (the slope rows of the
+ * contacts) and a second vehicle entering later from farther away, both
+ * directions. */
+#define SHORTCUT_CASE \
+    "{ \"bridge\": { \"spans\": [23.7], \"elements_per_span\": 14, \"EI\": 1.9e10," \
+    " \"mass_per_length\": 3300, \"damping\": { \"ratio\": 0.017, \"modes\": [1, 2] } }," \
+    " \"vehicles\": [ { \"direction\": \"%s\", \"start\": %.17g, \"speed_kmh\": 71," \
+    " \"bodies\": [ { \"name\": \"b\", \"mass\": 16300, \"pitch_inertia\": 5.7e4," \
+    " \"x\": 2.2 } ], \"axles\": [ { \"x\": 0, \"mass\": 1150, \"tyre_k\": 3.3e6," \
+    " \"tyre_c\": 3.7e3, \"suspension\": { \"body\": \"b\", \"k\": 1.6e6, \"c\": 2.4e4 } }," \
+    " { \"x\": 4.4, \"mass\": 1270, \"tyre_k\": 3.2e6, \"tyre_c\": 3.1e3," \
+    " \"suspension\": { \"body\": \"b\", \"k\": 1.9e6, \"c\": 2.9e4 } } ] }," \
+    " { \"direction\": \"%s\", \"start\": 13.9, \"speed_kmh\": 97," \
+    " \"axles\": [ { \"x\": 0, \"load\": 83000 } ] } ]," \
+    " \"road\": { \"class\": \"C\", \"seed\": 7 }," \
+    " \"analysis\": { \"dt\": 0.0015, \"solver\": \"%s\", \"modes\": 7," \
+    " \"static_correction\": %s, \"free_vibration\": 0.6 }," \
+    " \"output\": { \"points\": [7.15, 16.3], \"histories\": %s } }"
+
+static void shortcuts_are_bitwise(void)
+{
+    const char *solvers[2] = {"fem", "modal"};
+    const char *none[] = {NULL};
+    const char *no_hist[] = {"output.histories=false", NULL};
+    for (int k = 0; k < 2; k++) {
+        char solver[64];
+        snprintf(solver, sizeof solver, "analysis.solver=%s", solvers[k]);
+        /* the seed case: the lorry enters after a 100 m run-up */
+        const char *seed[] = {solver, NULL};
+        const char *seed_nh[] = {solver, "output.histories=false", NULL};
+        same_on_plain_path(NULL, seed);
+        same_on_plain_path(NULL, seed_nh);
+        /* the lorry on the bridge at t = 0 (start 0) or entering after 3.2
+         * m, +x and -x, histories on and off, with and without the static
+         * correction */
+        for (int v = 0; v < 4; v++) {
+            char json[4096];
+            const char *dir = v & 1 ? "-x" : "+x";
+            snprintf(json, sizeof json, SHORTCUT_CASE, dir, v & 2 ? 3.2 : 0.0, dir,
+                     solvers[k], v & 2 ? "false" : "true", v < 2 ? "true" : "false");
+            same_on_plain_path(json, none);
+            same_on_plain_path(json, no_hist);
+        }
+        /* meeting traffic: the second vehicle the other way */
+        char json[4096];
+        snprintf(json, sizeof json, SHORTCUT_CASE, "+x", 5.1, "-x", solvers[k], "true", "true");
+        same_on_plain_path(json, none);
+    }
+}
+
 /* Every allocation of vbi_model_create and of vbi_run failing in turn: each
  * returns VBI_ENOMEM cleanly (ASan in make sanitize checks for leaks). */
 static void allocation_failures(void)
@@ -1203,5 +1357,6 @@ int main(void)
     RUN(segments_on_both_paths);
     RUN(minus_x_mirrors_plus_x);
     RUN(meeting_forces_superpose);
+    RUN(shortcuts_are_bitwise);
     return harness_finish();
 }

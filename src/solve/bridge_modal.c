@@ -3,6 +3,8 @@
  * O(k) whatever the number of elements. Responses: with static correction
  * u = Phi q + K^{-1}F - Phi Omega^-2 Phi^T F (mode acceleration, Craig &
  * Kurdila 2006 §12.3); without, pure superposition of the modal responses. */
+#include <float.h>
+#include <math.h>
 #include <string.h>
 
 #include "common/alloc.h"
@@ -192,30 +194,116 @@ static double dot2_k(int k, const double *a, const double *b, const double *c, c
     return (p0 + p1) + (p2 + p3);
 }
 
+/* a . b and a . c at once (one pass over a), each summed as dot2_k(k, a,
+ * b, NULL, NULL) sums it, so each is bitwise that. */
+static void dot_pair_k(int k, const double *a, const double *b, const double *c, double *ab,
+                       double *ac)
+{
+    double p0 = 0, p1 = 0, p2 = 0, p3 = 0, q0 = 0, q1 = 0, q2 = 0, q3 = 0;
+    int j = 0;
+    for (; j + 4 <= k; j += 4) {
+        p0 += a[j] * b[j];
+        p1 += a[j + 1] * b[j + 1];
+        p2 += a[j + 2] * b[j + 2];
+        p3 += a[j + 3] * b[j + 3];
+        q0 += a[j] * c[j];
+        q1 += a[j + 1] * c[j + 1];
+        q2 += a[j + 2] * c[j + 2];
+        q3 += a[j + 3] * c[j + 3];
+    }
+    for (; j < k; j++) {
+        p0 += a[j] * b[j];
+        q0 += a[j] * c[j];
+    }
+    *ab = (p0 + p1) + (p2 + p3);
+    *ac = (q0 + q1) + (q2 + q3);
+}
+
 /* The fields the site asks for (st->fields): the corrected path adds the
  * static part K^{-1}F at the section (solve_site_loads, with the loads' own
- * terms); both add the modal rows dotted with the step's shared vectors (qw,
- * qd, qa): the deflection and acceleration everywhere, the moment away from
- * a support and the shear at one. The slope has no modal row (only the
- * correction's). */
+ * terms; zero with no wheel on the bridge); both add the modal rows dotted
+ * with the step's shared vectors (qw, qd, qa): the deflection and
+ * acceleration everywhere, the moment away from a support and the shear at
+ * one. The slope has no modal row (only the correction's). */
 static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_section *sta,
                                 double *acc)
 {
     const int f = st->fields, k = s->k, corr = s->static_correction;
     const int load_fields = ((f >> 4) | (corr ? f : 0)) & 15;
     dyn->deflection = dyn->moment = dyn->shear = dyn->slope = 0;
-    solve_site_loads(s, st, load_fields, sta, corr ? dyn : NULL);
+    if (s->n_on > 0)
+        solve_site_loads(s, st, load_fields, sta, corr ? dyn : NULL);
+    else /* what solve_site_loads gives for no load */
+        sta->deflection = sta->slope = sta->moment = sta->shear = 0;
     const double *rn = st->mrow, *rmk = rn + k, *rmm = rn + 2 * k, *rvk = rn + 3 * k,
                  *rvm = rn + 4 * k;
-    if (f & VBI_SECTION_DEFLECTION)
-        dyn->deflection += dot2_k(k, rn, s->qw, NULL, NULL);
-    *acc = f & VBI_SECTION_ACCELERATION ? dot2_k(k, rn, s->xdd, NULL, NULL) : NAN;
+    const int want_w = f & VBI_SECTION_DEFLECTION, want_a = f & VBI_SECTION_ACCELERATION;
+    double w = 0, a = NAN;
+    if (want_w && want_a)
+        dot_pair_k(k, rn, s->qw, s->xdd, &w, &a);
+    else if (want_w)
+        w = dot2_k(k, rn, s->qw, NULL, NULL);
+    else if (want_a)
+        a = dot2_k(k, rn, s->xdd, NULL, NULL);
+    if (want_w)
+        dyn->deflection += w;
+    *acc = a;
     if (st->is_support && (f & VBI_SECTION_SHEAR))
         dyn->shear += dot2_k(k, rvk, s->qd, rvm, s->qa);
     if (!st->is_support && (f & VBI_SECTION_MOMENT))
         dyn->moment += dot2_k(k, rmk, s->qd, rmm, s->qa);
     solve_section_unasked(dyn, f);
     solve_section_unasked(sta, f >> 4);
+}
+
+/* Every site of a step in one call (no per-site dispatch or cache copies);
+ * the sites' caches are left stale for vbi_sim_site_response to redo. */
+static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
+                                 vbi_section *sta, double *acc)
+{
+    for (int p = 0; p < n; p++) {
+        site *st = &s->sites[ids[p]];
+        st->step = -1;
+        modal_site_response(s, st, &dyn[p], &sta[p], &acc[p]);
+    }
+}
+
+/* A free-vibration step (no wheel on the bridge, the vehicles gone) mode by
+ * mode: modal_history, modal_solve (with no contact active the free solution
+ * is the new state), step_update's Newmark update and
+ * modal_prepare_responses with no loads, each expression as those write it,
+ * so the state and responses are bitwise the composed path's. */
+static int modal_free_step(vbi_sim *s)
+{
+    const int k = s->k;
+    const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
+    const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
+    const double corr = s->static_correction ? 1.0 : 0.0;
+    double *restrict x = s->x, *restrict xn = s->xn, *restrict xd = s->xd, *restrict xdd = s->xdd;
+    double *restrict phiF = s->phiF, *restrict phiFs = s->phiFs, *restrict qw = s->qw,
+                     *restrict qd = s->qd, *restrict qa = s->qa;
+    const double *restrict b2xw = s->b2xw, *restrict bdiag = s->bdiag, *restrict ibw2 = s->ibw2;
+    int finite = 1;
+    for (int j = 0; j < k; j++) {
+        const double d = x[j], v = xd[j], a = xdd[j];
+        double y = a0 * d + a2 * v + a + b2xw[j] * (a1 * d + v);
+        y /= bdiag[j];
+        const double dx = y - d;
+        const double acc = a0 * dx - a2 * v - a;
+        const double vel = a1 * dx - v;
+        xn[j] = d;
+        x[j] = y;
+        xd[j] = vel;
+        xdd[j] = acc;
+        finite &= (fabs(y) <= DBL_MAX) & (fabs(acc) <= DBL_MAX);
+        const double f = 0; /* Phi^T F of no load */
+        phiF[j] = f;
+        phiFs[j] = f * ibw2[j];
+        qw[j] = y - corr * phiFs[j];
+        qd[j] = qw[j] + be * vel;
+        qa[j] = acc + al * vel - (1 - corr) * f;
+    }
+    return finite;
 }
 
 /* 1/2 sum (qdot^2 + omega^2 q^2) */
@@ -252,4 +340,9 @@ const bridge_ops solve_bridge_modal = {
     modal_site_response,
     modal_energy,
     modal_release,
+};
+
+const bridge_fast_ops solve_bridge_modal_fast = {
+    modal_free_step,
+    modal_site_responses,
 };

@@ -124,8 +124,7 @@ static void observe(vbi_sim *s, vbi_recorder *rec, const views *vw)
     /* until a wheel reaches the bridge every response is zero: the arrays
      * (zeroed at the start) stay as they are */
     if (s->bridge_live)
-        for (int p = 0; p < n; p++)
-            vbi_sim_site_response(s, vw->ids[p], &vw->dyn[p], &vw->dyn[n + p], &vw->acc[p]);
+        solve_site_responses(s, n, vw->ids, vw->dyn, vw->dyn + n, vw->acc);
     const vbi_step_view v = {s->step,     vbi_sim_time(s), s->step <= s->n_exit,
                              s->force_view, s->on_view,    s->lost_view,
                              vw->dyn,     vw->dyn + n,     vw->acc,

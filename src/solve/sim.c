@@ -18,6 +18,8 @@
 #include "common/alloc.h"
 #include "solve/sim_internal.h"
 
+int solve_plain_steps = 0;
+
 /* Time at which the last axle of the last vehicle leaves the bridge. */
 double solve_exit_time(const vbi_case *c, double L)
 {
@@ -209,9 +211,9 @@ static vbi_status check_case(vbi_sim *s, const vbi_model *model, vbi_error *err)
     return VBI_OK;
 }
 
-/* The on-bridge wheel loads of the step (dynamic and static), the shared
- * response vectors, and the per-contact views. */
-static void prepare_responses(vbi_sim *s)
+/* The on-bridge wheel loads of the step (dynamic and static) and the
+ * per-contact views. */
+static void prepare_loads(vbi_sim *s)
 {
     int n_on = 0;
     for (int i = 0; i < s->nc; i++) {
@@ -238,6 +240,12 @@ static void prepare_responses(vbi_sim *s)
         n_on++;
     }
     s->n_on = n_on;
+}
+
+/* The loads and views of the step and the shared response vectors. */
+static void prepare_responses(vbi_sim *s)
+{
+    prepare_loads(s);
     /* the shared vectors of the site responses, which are all zero (and not
      * computed) until a wheel has reached the bridge */
     if (s->bridge_live)
@@ -296,6 +304,7 @@ static vbi_status initial_state(vbi_sim *s, vbi_error *err)
             return vbi_error_set(err, VBI_ENOTPOSDEF, "vehicle: no static equilibrium on the road");
     }
     s->bridge_live = solve_contacts_initial(s);
+    s->bridge_live |= s->plain;
     if (s->bridge_live) {
         for (int i = 0; i < s->nc; i++) {
             const contact *ci = &s->ct[i];
@@ -325,6 +334,8 @@ static vbi_status sim_setup(vbi_sim *s, const vbi_model *model, const vbi_road *
     s->a2 = 4 / s->dt;
     s->modal = an->solver == VBI_SOLVER_MODAL;
     s->ops = s->modal ? &solve_bridge_modal : &solve_bridge_fem;
+    s->plain = solve_plain_steps;
+    s->fast = s->modal && !s->plain ? &solve_bridge_modal_fast : NULL;
     s->static_correction = an->static_correction;
     s->linear_contact = an->contact == VBI_CONTACT_LINEAR;
     if (!model) {
@@ -442,11 +453,40 @@ static int step_update(vbi_sim *s, int vehicles_on)
     return finite;
 }
 
+static vbi_status diverged(const vbi_sim *s, double t, vbi_error *err)
+{
+    return vbi_error_set(err, VBI_EDIVERGED,
+                         "the integration diverged at step %ld (t = %.6g s): the state is "
+                         "no longer finite",
+                         s->step, t);
+}
+
+/* A step after the vehicles have left by the representation's fused kernel
+ * (the bridge's free vibration): what step_once does then, in one pass. The
+ * vehicles stay frozen as step_update leaves them (x = xn, no velocity or
+ * acceleration), no contact is located, loaded or active. */
+static vbi_status step_free_vibration(vbi_sim *s, double t, vbi_error *err)
+{
+    for (int q = s->nb; q < s->n; q++) {
+        s->xn[q] = s->x[q];
+        s->xd[q] = 0;
+        s->xdd[q] = 0;
+    }
+    s->trial_valid = 0;
+    if (!s->fast->free_step(s))
+        return diverged(s, t, err);
+    solve_contacts_forces(s, 0);
+    prepare_loads(s); /* no wheel on the bridge: the kernel made the response vectors */
+    return VBI_OK;
+}
+
 static vbi_status step_once(vbi_sim *s, vbi_error *err)
 {
     s->step++;
     const double t = (double)s->step * s->dt;
     const int vehicles_on = s->step <= s->n_exit;
+    if (!vehicles_on && s->bridge_live && s->fast)
+        return step_free_vibration(s, t, err);
     const int lo = solve_first_live(s);
     memcpy(s->xn + lo, s->x + lo, sizeof(double) * (size_t)(s->n - lo));
     if (vehicles_on) {
@@ -465,10 +505,7 @@ static vbi_status step_once(vbi_sim *s, vbi_error *err)
     if (st)
         return st;
     if (!step_update(s, vehicles_on))
-        return vbi_error_set(err, VBI_EDIVERGED,
-                             "the integration diverged at step %ld (t = %.6g s): the state is "
-                             "no longer finite",
-                             s->step, t);
+        return diverged(s, t, err);
     solve_contacts_forces(s, vehicles_on);
     prepare_responses(s);
     return VBI_OK;
@@ -593,6 +630,17 @@ void vbi_sim_site_response(vbi_sim *s, int id, vbi_section *dynamic, vbi_section
         *stat = st->sta;
     if (acceleration)
         *acceleration = st->acc;
+}
+
+void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, vbi_section *sta,
+                          double *acc)
+{
+    if (s->bridge_live && s->fast) {
+        s->fast->site_responses(s, n, ids, dyn, sta, acc);
+        return;
+    }
+    for (int p = 0; p < n; p++)
+        vbi_sim_site_response(s, ids[p], &dyn[p], &sta[p], &acc[p]);
 }
 
 /* ---- getters -------------------------------------------------------------------- */

@@ -116,9 +116,36 @@ typedef struct bridge_ops {
 extern const bridge_ops solve_bridge_fem;
 extern const bridge_ops solve_bridge_modal;
 
+/* Fused kernels a representation may add to its table (NULL: the stepper
+ * composes the operations above). Each does in one pass exactly the
+ * arithmetic of the composed operations, in the same order, so the results
+ * are bitwise those of the composed path (tests/test_solver.c,
+ * shortcuts_are_bitwise). */
+typedef struct bridge_fast_ops {
+    /* A step of the bridge coordinates with no wheel on the bridge and the
+     * vehicles gone (free vibration): history, free solution, Newmark update
+     * and the shared response vectors (prepare_responses with no loads);
+     * returns 0 if the bridge state is no longer finite. */
+    int (*free_step)(vbi_sim *s);
+    /* The responses of sites ids[0..n) of the current step into dyn[p],
+     * sta[p], acc[p] (site_response of each). */
+    void (*site_responses)(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
+                           vbi_section *sta, double *acc);
+} bridge_fast_ops;
+
+extern const bridge_fast_ops solve_bridge_modal_fast;
+
+/* For the tests: when set before vbi_sim_create, that stepper takes the
+ * plain path every step (the bridge integrated from step 0 even while at
+ * rest, no fused kernels), against which the shortcuts are checked bitwise.
+ * Not thread-safe; 0 in every program. */
+extern int solve_plain_steps;
+
 struct vbi_sim {
     const vbi_case *c;
     const bridge_ops *ops;
+    const bridge_fast_ops *fast; /* NULL: none, or solve_plain_steps */
+    int plain;                   /* solve_plain_steps when created */
     const vbi_bridge *b;
     const vbi_modes *md;
     const vbi_road *road;
@@ -168,6 +195,11 @@ struct vbi_sim {
  * bridge its coordinates (state, loads, free solution, contact columns) are
  * exactly zero and stay so, and the step need only move the vehicles. */
 static inline int solve_first_live(const vbi_sim *s) { return s->bridge_live ? 0 : s->nb; }
+
+/* The responses of sites ids[0..n) of the current step, as
+ * vbi_sim_site_response of each (sim.c): run.c's observation of a step. */
+void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, vbi_section *sta,
+                          double *acc);
 
 /* The static response at a site of the on-bridge wheel loads: their static
  * loads into sta and, when dyn is not NULL, their dynamic loads into dyn,
