@@ -6,7 +6,101 @@
 #include <string.h>
 
 #include "common/alloc.h"
+#include "solve/bridge_fem.h"
 #include "solve/sim_internal.h"
+
+/* Banded forward and back substitution with the Cholesky factor, U^T y = b
+ * then U x = y (Golub & Van Loan 2013, Alg. 4.3.2 and 4.3.3, for the upper
+ * factor of Alg. 4.3.5):
+ *   y_j = (b_j - sum_{i=j-kd}^{j-1} U_ij y_i) / U_jj, the sum from 0 in
+ *         increasing i;
+ *   x_i = y_i / U_ii, then y_k -= x_i U_ki for k = i-kd..i-1.
+ * This is the order of operations of LAPACK's dpbtrs (a dot product and an
+ * axpy per column of dtbsv), so the result has the bits of dpbtrs on
+ * OpenBLAS's Haswell, Zen and Sandybridge kernels (its Prescott kernel sums
+ * a dot product in another order, a round-off apart). At kd = 3 those are
+ * calls of three flops each, and a column's result went through memory
+ * before the next column read it: the kd = 3 path keeps the last three in
+ * registers and takes 60 % of dpbtrs's time at n = 200 (both dpbtrs calls
+ * of a step went; set-up keeps LAPACK). The divisions stay divisions (not
+ * products with stored reciprocals) to keep the bits; their latency is the
+ * chain that remains. */
+static void band_solve_any(int n, int kd, const double *U, int first, double *b)
+{
+    const size_t ld = (size_t)kd + 1;
+    for (int j = first; j < n; j++) {
+        const double *u = U + (size_t)j * ld; /* u[kd + i - j] = U_ij */
+        const int i0 = j > kd ? j - kd : 0;
+        double dot = 0;
+        for (int i = i0; i < j; i++)
+            dot += u[kd + i - j] * b[i];
+        b[j] = (b[j] - dot) / u[kd];
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        const double *u = U + (size_t)i * ld;
+        const double x = b[i] / u[kd];
+        b[i] = x;
+        for (int k = i > kd ? i - kd : 0; k < i; k++)
+            b[k] -= x * u[kd + k - i];
+    }
+}
+
+static void band_solve3(int n, const double *U, int first, double *b)
+{
+    if (n <= 3) {
+        band_solve_any(n, 3, U, first, b);
+        return;
+    }
+    int j = first;
+    for (; j < 3; j++) { /* the first columns have fewer than kd entries */
+        double dot = 0;
+        for (int i = 0; i < j; i++)
+            dot += U[4 * (size_t)j + 3 + i - j] * b[i];
+        b[j] = (b[j] - dot) / U[4 * (size_t)j + 3];
+    }
+    double y3 = b[j - 3], y2 = b[j - 2], y1 = b[j - 1]; /* y_{j-3}, y_{j-2}, y_{j-1} */
+    for (; j < n; j++) {
+        const double *u = U + 4 * (size_t)j;
+        double dot = 0;
+        dot += u[0] * y3;
+        dot += u[1] * y2;
+        dot += u[2] * y1;
+        const double y = (b[j] - dot) / u[3];
+        b[j] = y;
+        y3 = y2;
+        y2 = y1;
+        y1 = y;
+    }
+    /* c1, c2, c3: y_i, y_{i-1}, y_{i-2} with the updates of the x's above */
+    double c1 = b[n - 1], c2 = b[n - 2], c3 = b[n - 3];
+    int i = n - 1;
+    for (; i >= 3; i--) {
+        const double *u = U + 4 * (size_t)i;
+        const double x = c1 / u[3];
+        b[i] = x;
+        const double c4 = b[i - 3] - x * u[0];
+        c1 = c2 - x * u[2];
+        c2 = c3 - x * u[1];
+        c3 = c4;
+    }
+    b[2] = c1;
+    b[1] = c2;
+    b[0] = c3;
+    for (; i >= 0; i--) {
+        const double x = b[i] / U[4 * (size_t)i + 3];
+        b[i] = x;
+        for (int k = 0; k < i; k++)
+            b[k] -= x * U[4 * (size_t)i + 3 + k - i];
+    }
+}
+
+void solve_fem_band_solve(int n, int kd, const double *U, int first, double *b)
+{
+    if (kd == 3) /* every Euler-Bernoulli beam: two DOFs per node, 4 per element */
+        band_solve3(n, U, first, b);
+    else
+        band_solve_any(n, kd, U, first, b);
+}
 
 static vbi_status fem_setup(vbi_sim *s, vbi_error *err)
 {
@@ -30,28 +124,58 @@ static vbi_status fem_setup(vbi_sim *s, vbi_error *err)
 
 static void fem_solve(const vbi_sim *s, double *y)
 {
-    LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', s->nb, s->b->kd, 1, s->A0band, s->b->kd + 1, y,
-                        s->nb);
+    solve_fem_band_solve(s->nb, s->b->kd, s->A0band, 0, y);
 }
 
-/* out = A x + B z for symmetric A and B in the same upper band storage (kd
- * superdiagonals), in one sweep over the columns: column j gives out[j] its
- * part from the diagonal up (a sum of its own) and adds its entries to the
- * rows above. Measured at n = 200, kd = 3: half the time of two
- * vbi_band_symv calls and their sum. */
-static void band_symv2(int n, int kd, const double *A, const double *x, const double *B,
-                       const double *z, double *out)
+/* Row i of out = A x + B z: the diagonal, then column i's entries above it
+ * (rows i-kd..i-1), then row i's entries right of it (columns
+ * i+1..i+kd), each as a x + b z added to one sum. */
+static inline double symv2_row(int n, int kd, const double *A, const double *x, const double *B,
+                               const double *z, int i)
 {
-    for (int j = 0; j < n; j++) {
-        const int i0 = j - kd > 0 ? j - kd : 0;
-        double acc = BAND(A, kd, j, j) * x[j] + BAND(B, kd, j, j) * z[j];
-        for (int i = i0; i < j; i++) {
-            const double a = BAND(A, kd, i, j), b = BAND(B, kd, i, j);
-            out[i] += a * x[j] + b * z[j];
-            acc += a * x[i] + b * z[i];
-        }
-        out[j] = acc;
+    const size_t ld = (size_t)kd + 1;
+    const double *a = A + (size_t)i * ld + kd, *bb = B + (size_t)i * ld + kd;
+    double acc = a[0] * x[i] + bb[0] * z[i];
+    for (int k = i > kd ? i - kd : 0; k < i; k++)
+        acc += a[k - i] * x[k] + bb[k - i] * z[k];
+    for (int j = i + 1; j < n && j <= i + kd; j++) {
+        const size_t e = (size_t)(kd + i - j) + (size_t)j * ld;
+        acc += A[e] * x[j] + B[e] * z[j];
     }
+    return acc;
+}
+
+/* out = A x + B z, row by row: each row is its own sum, with its terms in
+ * the order the earlier column sweep added them (diagonal, the column above
+ * it, then the columns right of it), so the result is the same to the bit;
+ * but no row waits for another, where the sweep added every column into
+ * the rows above it through memory. At kd = 3 the inner rows are written
+ * out. */
+void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const double *B,
+                          const double *z, double *out)
+{
+    if (kd != 3 || n < 7) {
+        for (int i = 0; i < n; i++)
+            out[i] = symv2_row(n, kd, A, x, B, z, i);
+        return;
+    }
+    for (int i = 0; i < 3; i++)
+        out[i] = symv2_row(n, kd, A, x, B, z, i);
+    for (int i = 3; i < n - 3; i++) {
+        const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
+        /* column i: a[0..3] = A(i-3..i, i); row i: a[6] = A(i, i+1),
+         * a[9] = A(i, i+2), a[12] = A(i, i+3) */
+        double acc = a[3] * x[i] + b[3] * z[i];
+        acc += a[0] * x[i - 3] + b[0] * z[i - 3];
+        acc += a[1] * x[i - 2] + b[1] * z[i - 2];
+        acc += a[2] * x[i - 1] + b[2] * z[i - 1];
+        acc += a[6] * x[i + 1] + b[6] * z[i + 1];
+        acc += a[9] * x[i + 2] + b[9] * z[i + 2];
+        acc += a[12] * x[i + 3] + b[12] * z[i + 3];
+        out[i] = acc;
+    }
+    for (int i = n - 3; i < n; i++)
+        out[i] = symv2_row(n, kd, A, x, B, z, i);
 }
 
 /* C = alpha M + beta K (Rayleigh): M (a0 d + a2 v + a + alpha (a1 d + v)) + beta K (a1 d + v) */
@@ -64,7 +188,7 @@ static void fem_history(vbi_sim *s, const double *d, const double *v, const doub
         s->t1[i] = s->a0 * d[i] + s->a2 * v[i] + a[i] + al * cv;
         s->t2[i] = be * cv;
     }
-    band_symv2(s->nb, s->b->kd, s->b->M_band, s->t1, s->b->K_band, s->t2, out);
+    solve_fem_band_symv2(s->nb, s->b->kd, s->b->M_band, s->t1, s->b->K_band, s->t2, out);
 }
 
 /* The element's free DOFs and their Hermite values at the contact. */
@@ -81,15 +205,17 @@ static void fem_contact_vector(const vbi_sim *s, contact *c)
         }
 }
 
+/* contact.col_element when no element's columns are kept; and when,
+ * besides, z's bridge part is zero (the wheel is off the bridge) */
+#define FEM_NO_COLUMNS (-1)
+#define FEM_ZERO_Z (-2)
+
 static vbi_status fem_contacts_setup(vbi_sim *s, vbi_error *err)
 {
     const size_t nb = (size_t)s->nb;
-    s->colrhs = vbi_malloc(4 * (size_t)(s->nc > 0 ? s->nc : 1) * nb, sizeof(double));
-    if (!s->colrhs)
-        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
-        c->col_element = -1;
+        c->col_element = FEM_NO_COLUMNS;
         if (c->dof < 0)
             continue;
         c->colmem = vbi_calloc(5 * nb, sizeof(double));
@@ -99,10 +225,17 @@ static vbi_status fem_contacts_setup(vbi_sim *s, vbi_error *err)
     return VBI_OK;
 }
 
+/* col = A0_bb^{-1} e_g */
+static void fem_unit_column(const vbi_sim *s, int g, double *col)
+{
+    memset(col, 0, sizeof(double) * (size_t)s->nb);
+    col[g] = 1;
+    solve_fem_band_solve(s->nb, s->b->kd, s->A0band, g, col);
+}
+
 /* The wheel has entered another element: keep the columns of the DOFs the
- * two elements share (the node it has just crossed) and queue the others,
- * as unit vectors in s->colrhs from column *nnew on, to be solved. */
-static void fem_remap_columns(vbi_sim *s, contact *c, double **dest, int *nnew)
+ * two elements share (the node it has just crossed) and solve the others. */
+static void fem_remap_columns(const vbi_sim *s, contact *c)
 {
     const size_t nb = (size_t)s->nb;
     double *old[4];
@@ -129,10 +262,7 @@ static void fem_remap_columns(vbi_sim *s, contact *c, double **dest, int *nnew)
             q++;
         slot_used[q] = 1;
         c->col[i] = c->colmem + (size_t)q * nb;
-        double *r = s->colrhs + (size_t)*nnew * nb;
-        memset(r, 0, sizeof(double) * nb);
-        r[c->col_dof[i]] = 1;
-        dest[(*nnew)++] = c->col[i];
+        fem_unit_column(s, c->col_dof[i], c->col[i]);
     }
     c->col_element = c->loc.element;
 }
@@ -148,45 +278,39 @@ static void fem_remap_columns(vbi_sim *s, contact *c, double **dest, int *nnew)
  * crosses an element in fewer than FEM_KEEP_STEPS steps (a fine mesh, a
  * coarse step) would solve two new columns nearly every step; its z is
  * solved directly, as before the columns were kept. A step thus solves at
- * most one vector per contact besides y, O(n) whatever the mesh, and all
- * of them in one banded call (nrhs > 1). */
+ * most one vector per contact besides y, O(n) whatever the mesh; each
+ * forward substitution starts at the right-hand side's first DOF. */
 static void fem_contact_columns(vbi_sim *s)
 {
     const size_t nb = (size_t)s->nb;
-    double *dest[64];
-    int nnew = 0;
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
         c->col_direct = 0;
-        if (c->dof >= 0 && c->m) {
-            if (c->loc.le <= FEM_KEEP_STEPS * fabs(c->velocity) * s->dt) {
-                c->col_direct = 1;
-                double *r = s->colrhs + (size_t)nnew * nb;
-                memset(r, 0, sizeof(double) * nb);
-                for (int p = 0; p < c->m; p++)
-                    r[c->idx[p]] = c->h[p];
-                dest[nnew++] = c->z;
-            } else if (c->col_element != c->loc.element) {
-                fem_remap_columns(s, c, dest, &nnew);
-            }
-        }
-        if (nnew > 60 || (i == s->nc - 1 && nnew > 0)) {
-            LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', s->nb, s->b->kd, nnew, s->A0band,
-                                s->b->kd + 1, s->colrhs, s->nb);
-            for (int q = 0; q < nnew; q++)
-                memcpy(dest[q], s->colrhs + (size_t)q * nb, sizeof(double) * nb);
-            nnew = 0;
-        }
-    }
-    for (int i = 0; i < s->nc; i++) {
-        contact *c = &s->ct[i];
-        if (c->dof < 0 || c->col_direct)
+        if (c->dof < 0)
             continue;
         double *z = c->z;
-        if (!c->m) {
-            memset(z, 0, sizeof(double) * nb);
+        if (!c->m) { /* off the bridge: z's bridge part is zero, once set so */
+            if (c->col_element != FEM_ZERO_Z) {
+                memset(z, 0, sizeof(double) * nb);
+                c->col_element = FEM_ZERO_Z;
+            }
             continue;
         }
+        if (c->loc.le <= FEM_KEEP_STEPS * fabs(c->velocity) * s->dt) {
+            c->col_direct = 1;
+            if (c->col_element == FEM_ZERO_Z)
+                c->col_element = FEM_NO_COLUMNS;
+            memset(z, 0, sizeof(double) * nb);
+            int first = c->idx[0];
+            for (int p = 0; p < c->m; p++) {
+                z[c->idx[p]] = c->h[p];
+                first = c->idx[p] < first ? c->idx[p] : first;
+            }
+            solve_fem_band_solve(s->nb, s->b->kd, s->A0band, first, z);
+            continue;
+        }
+        if (c->col_element != c->loc.element)
+            fem_remap_columns(s, c);
         /* a restrained DOF has no column: a zero one in its place (colmem's
          * fifth) keeps this one pass over the vector */
         const double *c0 = c->col[0] ? c->col[0] : c->colmem + 4 * nb,
@@ -273,7 +397,6 @@ static void fem_release(vbi_sim *s)
 {
     vbi_free(s->A0band);
     vbi_free(s->Mchol);
-    vbi_free(s->colrhs);
 }
 
 const bridge_ops solve_bridge_fem = {

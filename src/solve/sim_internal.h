@@ -69,7 +69,7 @@ typedef struct contact {
     double *z;        /* A0^{-1} r_c, length n */
     /* fem: the bridge parts A0_bb^{-1} e_g of the DOFs g of the element under
      * the wheel (NULL for a restrained DOF), kept while the wheel stays in it */
-    int col_element;  /* element of the kept columns, -1 none */
+    int col_element;  /* element of the kept columns, < 0 none (bridge_fem.c) */
     int col_dof[4];
     double *col[4];   /* into colmem: 4 x nb, then a zero column */
     double *colmem;
@@ -188,7 +188,6 @@ struct vbi_sim {
     double *force_view, *F0_view;
     int *on_view, *lost_view, *veh_view;
     double *rhs;          /* FE-sized scratch for site set-up */
-    double *colrhs;       /* fem: nb x 4 nc, the new contact columns of a step */
 };
 
 /* The first coordinate the step must touch: until a wheel reaches the

@@ -1,0 +1,19 @@
+/* Internal to src/solve: the fem bridge's banded kernels, declared for
+ * their tests (tests/test_fem_band.c). */
+#ifndef VBI_SOLVE_BRIDGE_FEM_H
+#define VBI_SOLVE_BRIDGE_FEM_H
+
+/* b <- (U^T U)^{-1} b for the banded Cholesky factor U of a symmetric
+ * positive definite matrix of order n (upper, kd superdiagonals, LAPACK
+ * band storage with leading dimension kd + 1, as dpbtrf leaves it). The
+ * entries b[0..first) must be zero on entry (a unit or element right-hand
+ * side starts at its first DOF); first = 0 for any b. The order of
+ * operations of LAPACK's dpbtrs with one right-hand side (bridge_fem.c). */
+void solve_fem_band_solve(int n, int kd, const double *U, int first, double *b);
+
+/* out = A x + B z for symmetric A and B of order n in the same upper band
+ * storage (kd superdiagonals). */
+void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const double *B,
+                          const double *z, double *out);
+
+#endif
