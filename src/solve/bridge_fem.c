@@ -1,7 +1,9 @@
 /* The fem bridge representation: every free FE DOF, banded operators, cost
  * per step O(n). A0_bb = K + a1 C + a0 M (Rayleigh C = alpha M + beta K) is
  * factored once (dpbtrf) and applied with banded solves. */
+#include <float.h>
 #include <lapacke.h>
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -382,6 +384,129 @@ static void fem_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_
     solve_section_unasked(dyn, st->fields);
 }
 
+/* Every site of a step in one call; the sites' caches are left stale for
+ * vbi_sim_site_response to redo. */
+static void fem_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
+                               vbi_section *sta, double *acc)
+{
+    for (int p = 0; p < n; p++) {
+        site *st = &s->sites[ids[p]];
+        st->step = -1;
+        fem_site_response(s, st, &dyn[p], &sta[p], &acc[p]);
+    }
+}
+
+/* Newmark's update of coordinate i from its new displacement (step_update's
+ * expressions); returns whether both stay finite. */
+static inline int fem_newmark(const vbi_sim *s, int i, double *xd, double *xdd, double x,
+                              double xn)
+{
+    const double dx = x - xn;
+    const double acc = s->a0 * dx - s->a2 * xd[i] - xdd[i];
+    xd[i] = s->a1 * dx - xd[i];
+    xdd[i] = acc;
+    return (fabs(x) <= DBL_MAX) & (fabs(acc) <= DBL_MAX);
+}
+
+/* xn[i] = d and fem_history's t1[i], t2[i] from the state of coordinate i. */
+static inline void fem_history_terms(vbi_sim *s, int i)
+{
+    const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
+    const double d = s->x[i], v = s->xd[i], a = s->xdd[i];
+    s->xn[i] = d;
+    const double cv = s->a1 * d + v;
+    s->t1[i] = s->a0 * d + s->a2 * v + a + al * cv;
+    s->t2[i] = be * cv;
+}
+
+/* A free-vibration step (no wheel on the bridge, the vehicles gone) in two
+ * passes: fem_history's terms, its row of M t1 + K t2 and the forward
+ * substitution of that row in one pass up the coordinates; the back
+ * substitution and step_update's Newmark update in one pass down. With no
+ * contact active the free solution is the new state. Each expression as the
+ * composed operations write it, so the state is bitwise theirs; but the
+ * history's rows and the update, which nothing waits for, now run in the
+ * shadow of the substitutions' chain of divisions. */
+static int fem_free_step(vbi_sim *s)
+{
+    const int n = s->nb;
+    /* no restrict: fem_history_terms writes xn, t1 and t2 and reads x */
+    double *x = s->x, *xd = s->xd, *xdd = s->xdd;
+    const double *xn = s->xn, *t1 = s->t1, *t2 = s->t2;
+    const double *M = s->b->M_band, *K = s->b->K_band, *U = s->A0band;
+    int finite = 1;
+    if (s->b->kd != 3 || n < 7) { /* the composed operations, in place */
+        for (int i = 0; i < n; i++)
+            s->xn[i] = x[i];
+        fem_history(s, s->xn, xd, xdd, x);
+        fem_solve(s, x);
+        for (int i = 0; i < n; i++)
+            finite &= fem_newmark(s, i, xd, xdd, x[i], xn[i]);
+        return finite;
+    }
+    for (int i = 0; i < 3; i++)
+        fem_history_terms(s, i);
+    int j = 0;
+    for (; j < 3; j++) { /* band_solve3's first columns */
+        fem_history_terms(s, j + 3);
+        const double bj = symv2_row(n, 3, M, t1, K, t2, j);
+        double dot = 0;
+        for (int i = 0; i < j; i++)
+            dot += U[4 * (size_t)j + 3 + i - j] * x[i];
+        x[j] = (bj - dot) / U[4 * (size_t)j + 3];
+    }
+    double y3 = x[0], y2 = x[1], y1 = x[2];
+    for (; j < n; j++) {
+        double bj;
+        if (j < n - 3) {
+            fem_history_terms(s, j + 3);
+            const double *a = M + 4 * (size_t)j, *b = K + 4 * (size_t)j;
+            bj = a[3] * t1[j] + b[3] * t2[j]; /* solve_fem_band_symv2's inner row */
+            bj += a[0] * t1[j - 3] + b[0] * t2[j - 3];
+            bj += a[1] * t1[j - 2] + b[1] * t2[j - 2];
+            bj += a[2] * t1[j - 1] + b[2] * t2[j - 1];
+            bj += a[6] * t1[j + 1] + b[6] * t2[j + 1];
+            bj += a[9] * t1[j + 2] + b[9] * t2[j + 2];
+            bj += a[12] * t1[j + 3] + b[12] * t2[j + 3];
+        } else {
+            bj = symv2_row(n, 3, M, t1, K, t2, j);
+        }
+        const double *u = U + 4 * (size_t)j;
+        double dot = 0;
+        dot += u[0] * y3;
+        dot += u[1] * y2;
+        dot += u[2] * y1;
+        const double y = (bj - dot) / u[3];
+        x[j] = y;
+        y3 = y2;
+        y2 = y1;
+        y1 = y;
+    }
+    double c1 = x[n - 1], c2 = x[n - 2], c3 = x[n - 3];
+    int i = n - 1;
+    for (; i >= 3; i--) { /* band_solve3's back substitution */
+        const double *u = U + 4 * (size_t)i;
+        const double xi = c1 / u[3];
+        x[i] = xi;
+        finite &= fem_newmark(s, i, xd, xdd, xi, xn[i]);
+        const double c4 = x[i - 3] - xi * u[0];
+        c1 = c2 - xi * u[2];
+        c2 = c3 - xi * u[1];
+        c3 = c4;
+    }
+    x[2] = c1;
+    x[1] = c2;
+    x[0] = c3;
+    for (; i >= 0; i--) {
+        const double xi = x[i] / U[4 * (size_t)i + 3];
+        x[i] = xi;
+        for (int k = 0; k < i; k++)
+            x[k] -= xi * U[4 * (size_t)i + 3 + k - i];
+        finite &= fem_newmark(s, i, xd, xdd, xi, xn[i]);
+    }
+    return finite;
+}
+
 /* 1/2 v^T M v + 1/2 u^T K u */
 static double fem_energy(vbi_sim *s)
 {
@@ -415,4 +540,9 @@ const bridge_ops solve_bridge_fem = {
     fem_site_response,
     fem_energy,
     fem_release,
+};
+
+const bridge_fast_ops solve_bridge_fem_fast = {
+    fem_free_step,
+    fem_site_responses,
 };

@@ -335,7 +335,7 @@ static vbi_status sim_setup(vbi_sim *s, const vbi_model *model, const vbi_road *
     s->modal = an->solver == VBI_SOLVER_MODAL;
     s->ops = s->modal ? &solve_bridge_modal : &solve_bridge_fem;
     s->plain = solve_plain_steps;
-    s->fast = s->modal && !s->plain ? &solve_bridge_modal_fast : NULL;
+    s->fast = s->plain ? NULL : s->modal ? &solve_bridge_modal_fast : &solve_bridge_fem_fast;
     s->static_correction = an->static_correction;
     s->linear_contact = an->contact == VBI_CONTACT_LINEAR;
     if (!model) {

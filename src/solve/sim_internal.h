@@ -134,6 +134,7 @@ typedef struct bridge_fast_ops {
 } bridge_fast_ops;
 
 extern const bridge_fast_ops solve_bridge_modal_fast;
+extern const bridge_fast_ops solve_bridge_fem_fast;
 
 /* For the tests: when set before vbi_sim_create, that stepper takes the
  * plain path every step (the bridge integrated from step 0 even while at
