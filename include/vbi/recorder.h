@@ -66,6 +66,10 @@ typedef struct vbi_step_view {
     const double *acceleration;  /* m/s^2, deck, per recorder site           */
     const double *vehicle_acc;   /* m/s^2, every vehicle DOF                 */
     double bridge_energy;        /* J (read only with histories)             */
+    int responses_zero;          /* every site response is exactly zero (no
+                                    wheel has reached the bridge yet): the
+                                    trackers, which zeros change only once,
+                                    may skip them                            */
 } vbi_step_view;
 
 typedef struct vbi_recorder vbi_recorder;

@@ -33,6 +33,7 @@ struct vbi_recorder {
     double *dafhist;        /* DAF-point bottom-fibre stress, for fatigue    */
     vbi_spacing *spacings;  /* scratch for the resonance risk                 */
     vbi_history H;
+    int zeros_seen;         /* a step with every response zero was tracked    */
 };
 
 void vbi_recorder_destroy(vbi_recorder *rec)
@@ -348,11 +349,15 @@ void vbi_recorder_observe(vbi_recorder *rec, const vbi_step_view *v)
 {
     const vbi_bridge_params *bp = &rec->p.bridge->params;
     observe_contacts(rec, v);
-    for (int p = 0; p < rec->np; p++)
+    /* zero responses move the trackers once (a minimum to 0); tracking them
+     * again changes nothing */
+    const int track = !(v->responses_zero && rec->zeros_seen);
+    rec->zeros_seen |= v->responses_zero;
+    for (int p = 0; track && p < rec->np; p++)
         track_point(rec, &rec->tk[p], &v->dynamic[p], &v->stat[p], v->acceleration[p]);
     if (rec->dafhist)
         rec->dafhist[v->step] = -v->dynamic[0].moment * bp->z_bottom / bp->section_I;
-    for (int p = rec->np; p < rec->n_sites; p++) {
+    for (int p = rec->np; track && p < rec->n_sites; p++) {
         rec->shear_max = peak_max(rec->shear_max, fabs(v->dynamic[p].shear));
         rec->shear_smax = peak_max(rec->shear_smax, fabs(v->stat[p].shear));
     }

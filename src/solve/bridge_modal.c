@@ -65,22 +65,48 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
             N[nf] = L->N[i];
             dN[nf++] = L->dN[i];
         }
-    /* per mode the sum over the DOFs in DOF order, as mode by mode */
-    for (int j = 0; j < k; j++) {
-        double w = 0;
-        for (int i = 0; i < nf; i++)
-            w += N[i] * row[i][j];
-        c->idx[j] = j;
-        c->h[j] = w;
-    }
-    /* the slope only enters the tyre damping's convective term (gdot) */
-    if (c->ct > 0)
+    /* per mode the sum from 0 over the DOFs in DOF order, written out for
+     * an interior element (four free DOFs) */
+    double *restrict h = c->h, *restrict dh = c->dh;
+    int *restrict idx = c->idx;
+    if (nf == 4) {
+        const double *restrict r0 = row[0], *restrict r1 = row[1], *restrict r2 = row[2],
+                               *restrict r3 = row[3];
         for (int j = 0; j < k; j++) {
-            double sl = 0;
-            for (int i = 0; i < nf; i++)
-                sl += dN[i] * row[i][j];
-            c->dh[j] = sl;
+            double w = 0;
+            w += N[0] * r0[j];
+            w += N[1] * r1[j];
+            w += N[2] * r2[j];
+            w += N[3] * r3[j];
+            idx[j] = j;
+            h[j] = w;
         }
+        /* the slope only enters the tyre damping's convective term (gdot) */
+        if (c->ct > 0)
+            for (int j = 0; j < k; j++) {
+                double sl = 0;
+                sl += dN[0] * r0[j];
+                sl += dN[1] * r1[j];
+                sl += dN[2] * r2[j];
+                sl += dN[3] * r3[j];
+                dh[j] = sl;
+            }
+    } else {
+        for (int j = 0; j < k; j++) {
+            double w = 0;
+            for (int i = 0; i < nf; i++)
+                w += N[i] * row[i][j];
+            idx[j] = j;
+            h[j] = w;
+        }
+        if (c->ct > 0)
+            for (int j = 0; j < k; j++) {
+                double sl = 0;
+                for (int i = 0; i < nf; i++)
+                    sl += dN[i] * row[i][j];
+                dh[j] = sl;
+            }
+    }
     c->m = k;
     c->idx_identity = 1;
 }

@@ -129,7 +129,8 @@ static void observe(vbi_sim *s, vbi_recorder *rec, const views *vw)
                              s->force_view, s->on_view,    s->lost_view,
                              vw->dyn,     vw->dyn + n,     vw->acc,
                              s->xdd + s->nb,
-                             vbi_recorder_wants_energy(rec) ? s->ops->energy(s) : 0};
+                             vbi_recorder_wants_energy(rec) ? s->ops->energy(s) : 0,
+                             !s->bridge_live};
     vbi_recorder_observe(rec, &v);
 }
 

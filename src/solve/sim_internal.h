@@ -213,6 +213,14 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
                                     vbi_section *sta, vbi_section *dyn)
 {
     const int nfe = s->b->n_dofs;
+    /* the fields asked for and their influence rows, once per site */
+    int nq = 0, qs[4];
+    const double *rows[4];
+    for (int q = 0; q < 4; q++)
+        if (load_fields & (1 << q)) {
+            qs[nq] = q;
+            rows[nq++] = st->infl + (size_t)q * nfe;
+        }
     double vs[4] = {0, 0, 0, 0}, vd[4] = {0, 0, 0, 0};
     for (int l = 0; l < s->n_on; l++) {
         const load_dofs *L = &s->ldofs[l];
@@ -228,32 +236,35 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
             g[2] = own.moment;
             g[3] = own.shear;
         }
-        for (int q = 0; q < 4; q++) {
-            if (!(load_fields & (1 << q)))
-                continue;
-            const double *row = st->infl + (size_t)q * nfe;
+        const double fs = s->sloads[l].force, fd = s->loads[l].force;
+        for (int m = 0; m < nq; m++) {
+            const double *row = rows[m];
+            /* the sum from 0 in DOF order, written out for an interior
+             * element (four free DOFs) */
             double f = 0;
-            for (int i = 0; i < L->n; i++)
-                f += L->N[i] * row[L->dof[i]];
+            if (L->n == 4) {
+                f += L->N[0] * row[L->dof[0]];
+                f += L->N[1] * row[L->dof[1]];
+                f += L->N[2] * row[L->dof[2]];
+                f += L->N[3] * row[L->dof[3]];
+            } else {
+                for (int i = 0; i < L->n; i++)
+                    f += L->N[i] * row[L->dof[i]];
+            }
+            const int q = qs[m];
             g[q] += f;
-            vs[q] += g[q] * s->sloads[l].force;
-            vd[q] += g[q] * s->loads[l].force;
+            vs[q] += g[q] * fs;
+            vd[q] += g[q] * fd;
         }
     }
     double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
-    double *out_d[4] = {NULL, NULL, NULL, NULL};
+    for (int m = 0; m < nq; m++)
+        *out_s[qs[m]] = vs[qs[m]];
     if (dyn) {
-        out_d[0] = &dyn->deflection;
-        out_d[1] = &dyn->slope;
-        out_d[2] = &dyn->moment;
-        out_d[3] = &dyn->shear;
+        double *out_d[4] = {&dyn->deflection, &dyn->slope, &dyn->moment, &dyn->shear};
+        for (int m = 0; m < nq; m++)
+            *out_d[qs[m]] = vd[qs[m]];
     }
-    for (int q = 0; q < 4; q++)
-        if (load_fields & (1 << q)) {
-            *out_s[q] = vs[q];
-            if (dyn)
-                *out_d[q] = vd[q];
-        }
 }
 
 /* NaN in the fields of a response not in `fields` (bits 0..3 of one sign). */
