@@ -207,20 +207,16 @@ void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, v
  * others are left as they are). Per load: the influence rows at its
  * element's DOFs (Hermite-weighted) and, for a load in the site's own
  * element, its fixed-end forces, its statics on the segment and its clamped
- * bubble (vbi_section_apply of a unit load). Inline: both bridges call it
- * per site and step. */
-static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_fields,
-                                    vbi_section *sta, vbi_section *dyn)
+ * bubble (vbi_section_apply of a unit load). Per field q the sums are
+ *   g_l = own_l,q + sum_i N_i row_q[dof_i]  (from 0, in DOF order),
+ *   sta_q = sum_l g_l F0_l,  dyn_q = sum_l g_l F_l  (from 0, in load order).
+ * solve_site_loads_many is the plain form (any number of loads in the
+ * site's element); solve_site_loads the same sums field by field in
+ * registers. Inline: both bridges call it per site and step. */
+static inline void solve_site_loads_many(const vbi_sim *s, const site *st, int load_fields,
+                                         vbi_section *sta, vbi_section *dyn)
 {
     const int nfe = s->b->n_dofs;
-    /* the fields asked for and their influence rows, once per site */
-    int nq = 0, qs[4];
-    const double *rows[4];
-    for (int q = 0; q < 4; q++)
-        if (load_fields & (1 << q)) {
-            qs[nq] = q;
-            rows[nq++] = st->infl + (size_t)q * nfe;
-        }
     double vs[4] = {0, 0, 0, 0}, vd[4] = {0, 0, 0, 0};
     for (int l = 0; l < s->n_on; l++) {
         const load_dofs *L = &s->ldofs[l];
@@ -236,11 +232,78 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
             g[2] = own.moment;
             g[3] = own.shear;
         }
-        const double fs = s->sloads[l].force, fd = s->loads[l].force;
-        for (int m = 0; m < nq; m++) {
-            const double *row = rows[m];
-            /* the sum from 0 in DOF order, written out for an interior
-             * element (four free DOFs) */
+        for (int q = 0; q < 4; q++) {
+            if (!(load_fields & (1 << q)))
+                continue;
+            const double *row = st->infl + (size_t)q * nfe;
+            double f = 0;
+            for (int i = 0; i < L->n; i++)
+                f += L->N[i] * row[L->dof[i]];
+            g[q] += f;
+            vs[q] += g[q] * s->sloads[l].force;
+            vd[q] += g[q] * s->loads[l].force;
+        }
+    }
+    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
+    double *out_d[4] = {NULL, NULL, NULL, NULL};
+    if (dyn) {
+        out_d[0] = &dyn->deflection;
+        out_d[1] = &dyn->slope;
+        out_d[2] = &dyn->moment;
+        out_d[3] = &dyn->shear;
+    }
+    for (int q = 0; q < 4; q++)
+        if (load_fields & (1 << q)) {
+            *out_s[q] = vs[q];
+            if (dyn)
+                *out_d[q] = vd[q];
+        }
+}
+
+static inline double solve_section_field(const vbi_section *v, int q)
+{
+    return q == 0 ? v->deflection : q == 1 ? v->slope : q == 2 ? v->moment : v->shear;
+}
+
+#define SOLVE_OWN_LOADS 8 /* loads in a site's own element handled on the fast path */
+
+static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_fields,
+                                    vbi_section *sta, vbi_section *dyn)
+{
+    const int nfe = s->b->n_dofs;
+    /* the own-element terms of the loads in the site's element (a unit
+     * load's fixed-end forces, statics and bubble), once for every field */
+    vbi_section own[SOLVE_OWN_LOADS];
+    int n_own = 0;
+    for (int l = 0; l < s->n_on; l++)
+        if (s->sloads[l].element == st->element) {
+            if (n_own == SOLVE_OWN_LOADS) {
+                solve_site_loads_many(s, st, load_fields, sta, dyn);
+                return;
+            }
+            vbi_located_load unit = s->sloads[l];
+            const double zero[4] = {0, 0, 0, 0};
+            unit.force = 1;
+            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &own[n_own++]);
+        }
+    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
+    double *out_d[4] = {NULL, NULL, NULL, NULL};
+    if (dyn) {
+        out_d[0] = &dyn->deflection;
+        out_d[1] = &dyn->slope;
+        out_d[2] = &dyn->moment;
+        out_d[3] = &dyn->shear;
+    }
+    /* field by field, the loads in order: each sum as solve_site_loads_many
+     * forms it, in registers */
+    for (int q = 0; q < 4; q++) {
+        if (!(load_fields & (1 << q)))
+            continue;
+        const double *row = st->infl + (size_t)q * nfe;
+        double vs = 0, vd = 0;
+        int o = 0;
+        for (int l = 0; l < s->n_on; l++) {
+            const load_dofs *L = &s->ldofs[l];
             double f = 0;
             if (L->n == 4) {
                 f += L->N[0] * row[L->dof[0]];
@@ -251,19 +314,15 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
                 for (int i = 0; i < L->n; i++)
                     f += L->N[i] * row[L->dof[i]];
             }
-            const int q = qs[m];
-            g[q] += f;
-            vs[q] += g[q] * fs;
-            vd[q] += g[q] * fd;
+            const double base =
+                s->sloads[l].element == st->element ? solve_section_field(&own[o++], q) : 0.0;
+            const double g = base + f;
+            vs += g * s->sloads[l].force;
+            vd += g * s->loads[l].force;
         }
-    }
-    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
-    for (int m = 0; m < nq; m++)
-        *out_s[qs[m]] = vs[qs[m]];
-    if (dyn) {
-        double *out_d[4] = {&dyn->deflection, &dyn->slope, &dyn->moment, &dyn->shear};
-        for (int m = 0; m < nq; m++)
-            *out_d[qs[m]] = vd[qs[m]];
+        *out_s[q] = vs;
+        if (dyn)
+            *out_d[q] = vd;
     }
 }
 
