@@ -989,7 +989,8 @@ static void document_numbers(const vbi_results *r, numbers_seen *ns)
 
 /* The case `json` (NULL: the seed case) with `sets` applied, run on the
  * stepper's shortcuts (the bridge skipped while at rest and unloaded, the
- * fused free-vibration step and site responses of the modal path) and on
+ * fused free-vibration step and site responses, the capacitance kept while
+ * the wheels are on the approach) and on
  * its plain path (every coordinate integrated from step 0, each operation
  * on its own): every number of the run document and every history cell
  * must be bitwise the same, since the shortcuts only leave out arithmetic
@@ -1066,6 +1067,23 @@ static void same_on_plain_path(const char *json, const char *const *sets)
     " \"static_correction\": %s, \"free_vibration\": 0.6 }," \
     " \"output\": { \"points\": [7.15, 16.3], \"histories\": %s } }"
 
+/* A light lorry jumping a 0.2 m bump on the approach: both wheels leave
+ * the road there (the active set changes while the bridge is at rest, so
+ * the kept capacitance is dropped and made again) and land before the
+ * bridge. */
+#define LIFT_OFF_APPROACH \
+    "{ \"bridge\": { \"spans\": [23.7], \"elements_per_span\": 14, \"EI\": 1.9e10," \
+    " \"mass_per_length\": 3300 }, \"vehicle\": { \"start\": 12.5, \"speed_kmh\": 105," \
+    " \"bodies\": [ { \"name\": \"b\", \"mass\": 5300, \"pitch_inertia\": 5.7e4, \"x\": 2.2 } ]," \
+    " \"axles\": [ { \"x\": 0, \"mass\": 1150, \"tyre_k\": 3.3e6, \"tyre_c\": 3.7e3," \
+    " \"suspension\": { \"body\": \"b\", \"k\": 1.6e6, \"c\": 2.4e4 } }," \
+    " { \"x\": 4.4, \"mass\": 1270, \"tyre_k\": 3.2e6, \"tyre_c\": 3.1e3," \
+    " \"suspension\": { \"body\": \"b\", \"k\": 1.9e6, \"c\": 2.9e4 } } ] }," \
+    " \"road\": { \"features\": [ { \"type\": \"bump\", \"x\": -7.3, \"length\": 0.3," \
+    " \"height\": 0.2 } ] }," \
+    " \"analysis\": { \"dt\": 0.001, \"solver\": \"%s\", \"free_vibration\": 0.3 }," \
+    " \"output\": { \"points\": [9.1], \"histories\": true } }"
+
 static void shortcuts_are_bitwise(void)
 {
     const char *solvers[2] = {"fem", "modal"};
@@ -1089,6 +1107,15 @@ static void shortcuts_are_bitwise(void)
                      solvers[k], v & 2 ? "false" : "true", v < 2 ? "true" : "false");
             same_on_plain_path(json, none);
             same_on_plain_path(json, no_hist);
+        }
+        /* wheels off the road on the approach (and proof that they are) */
+        char lift[4096];
+        snprintf(lift, sizeof lift, LIFT_OFF_APPROACH, solvers[k]);
+        same_on_plain_path(lift, none);
+        vbi_results rl;
+        if (run_ok(lift, &rl)) {
+            CHECK(rl.loss_steps[0] > 0 && rl.loss_steps[1] > 0);
+            vbi_results_free(&rl);
         }
         /* meeting traffic: the second vehicle the other way */
         char json[4096];

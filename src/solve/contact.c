@@ -35,8 +35,12 @@ vbi_status solve_contacts_setup(vbi_sim *s, vbi_error *err)
     s->act = vbi_calloc((size_t)nc, sizeof *s->act);
     s->cap = vbi_calloc((size_t)nc * nc, sizeof *s->cap);
     s->capu = vbi_calloc((size_t)nc, sizeof *s->capu);
+    s->cap_lm = vbi_calloc((size_t)nc * nc, sizeof *s->cap_lm);
+    s->cap_piv = vbi_calloc((size_t)nc, sizeof *s->cap_piv);
+    s->cap_act = vbi_calloc((size_t)nc, sizeof *s->cap_act);
     s->Vzinv = vbi_calloc((size_t)(s->nv > 0 ? s->nv : 1) * nc, sizeof(double));
-    if (!s->ct || !s->act || !s->cap || !s->capu || !s->Vzinv)
+    if (!s->ct || !s->act || !s->cap || !s->capu || !s->cap_lm || !s->cap_piv || !s->cap_act ||
+        !s->Vzinv)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
     const int cap = s->ops->contact_capacity(s);
     int g = 0;
@@ -85,6 +89,9 @@ void solve_contacts_free(vbi_sim *s)
     vbi_free(s->act);
     vbi_free(s->cap);
     vbi_free(s->capu);
+    vbi_free(s->cap_lm);
+    vbi_free(s->cap_piv);
+    vbi_free(s->cap_act);
     vbi_free(s->Vzinv);
 }
 
@@ -204,23 +211,25 @@ static double contact_force(const vbi_sim *s, const contact *c, const double *x)
     return c->beta + gdot(s, c, x);
 }
 
-/* Solve A x = b in place for a small dense system (order = wheels in
- * contact, a handful): Gaussian elimination with partial pivoting (Golub &
- * Van Loan 2013, Alg. 3.4.1). Written out because at this size a LAPACK
- * call costs more in overhead than the arithmetic. Returns -1 if singular. */
-static void swap_rows(int n, double *A, double *b, int k, int p)
+/* Solve A x = b for a small dense system (order = wheels in contact, a
+ * handful): Gaussian elimination with partial pivoting (Golub & Van Loan
+ * 2013, Alg. 3.4.1), split into the elimination of A (small_factor: U in
+ * A's upper triangle, the row swaps in piv, the multipliers of step k in
+ * column k of lm, at their rows' positions in that step) and its replay on
+ * b (small_apply), so that a matrix that stays the same is eliminated once;
+ * b sees the same operations in the same order either way. Written out
+ * because at this size a LAPACK call costs more in overhead than the
+ * arithmetic. small_factor returns -1 if A is singular. */
+static void swap_rows(int n, double *A, int k, int p)
 {
     for (int j = 0; j < n; j++) {
         const double t = A[k + (size_t)j * n];
         A[k + (size_t)j * n] = A[p + (size_t)j * n];
         A[p + (size_t)j * n] = t;
     }
-    const double t = b[k];
-    b[k] = b[p];
-    b[p] = t;
 }
 
-static int small_solve(int n, double *A, double *b)
+static int small_factor(int n, double *A, int *piv, double *lm)
 {
     for (int k = 0; k < n; k++) {
         int p = k;
@@ -229,14 +238,29 @@ static int small_solve(int n, double *A, double *b)
                 p = i;
         if (!(fabs(A[p + (size_t)k * n]) > 0))
             return -1;
+        piv[k] = p;
         if (p != k)
-            swap_rows(n, A, b, k, p);
+            swap_rows(n, A, k, p);
         for (int i = k + 1; i < n; i++) {
             const double l = A[i + (size_t)k * n] / A[k + (size_t)k * n];
             for (int j = k + 1; j < n; j++)
                 A[i + (size_t)j * n] -= l * A[k + (size_t)j * n];
-            b[i] -= l * b[k];
+            lm[i + (size_t)k * n] = l;
         }
+    }
+    return 0;
+}
+
+static void small_apply(int n, const double *A, const int *piv, const double *lm, double *b)
+{
+    for (int k = 0; k < n; k++) {
+        if (piv[k] != k) {
+            const double t = b[k];
+            b[k] = b[piv[k]];
+            b[piv[k]] = t;
+        }
+        for (int i = k + 1; i < n; i++)
+            b[i] -= lm[i + (size_t)k * n] * b[k];
     }
     for (int k = n - 1; k >= 0; k--) {
         double t = b[k];
@@ -244,7 +268,23 @@ static int small_solve(int n, double *A, double *b)
             t -= A[k + (size_t)j * n] * b[j];
         b[k] = t / A[k + (size_t)k * n];
     }
-    return 0;
+}
+
+/* Whether the eliminated capacitance of the last solve serves the active
+ * set act[0..na) now: with every active wheel off the bridge (empty
+ * contact vector) its entries (p == q) + g_p . z_q are
+ * (p == q) - (k_t + a1 c_t)_p z_q[axle_p], which depend on the set alone
+ * (z's vehicle part is constant), so on the approach a set that does not
+ * change is eliminated once. Not on the plain path (solve_plain_steps),
+ * which the tests hold it against. */
+static int capacitance_kept(const vbi_sim *s, int na)
+{
+    if (s->plain || !s->cap_kept || s->cap_na != na)
+        return 0;
+    for (int p = 0; p < na; p++)
+        if (s->cap_act[p] != s->act[p] || s->ct[s->act[p]].m != 0)
+            return 0;
+    return 1;
 }
 
 /* Solve with the active set in s->act[0..na): x = w - Z_S (I + G^T Z_S)^{-1} G^T w,
@@ -263,14 +303,24 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     }
     if (na == 0)
         return VBI_OK;
-    for (int p = 0; p < na; p++) {
-        const contact *cp = &s->ct[s->act[p]];
-        s->capu[p] = gdot(s, cp, x);
-        for (int q = 0; q < na; q++)
-            s->cap[p + (size_t)q * na] = (p == q) + gdot(s, cp, s->ct[s->act[q]].z);
+    if (!capacitance_kept(s, na)) {
+        int off = 1;
+        for (int p = 0; p < na; p++) {
+            const contact *cp = &s->ct[s->act[p]];
+            off &= cp->m == 0;
+            for (int q = 0; q < na; q++)
+                s->cap[p + (size_t)q * na] = (p == q) + gdot(s, cp, s->ct[s->act[q]].z);
+        }
+        s->cap_kept = 0;
+        if (small_factor(na, s->cap, s->cap_piv, s->cap_lm) != 0)
+            return VBI_ECONTACT;
+        s->cap_kept = off;
+        s->cap_na = na;
+        memcpy(s->cap_act, s->act, sizeof(int) * (size_t)na);
     }
-    if (small_solve(na, s->cap, s->capu) != 0)
-        return VBI_ECONTACT;
+    for (int p = 0; p < na; p++)
+        s->capu[p] = gdot(s, &s->ct[s->act[p]], x);
+    small_apply(na, s->cap, s->cap_piv, s->cap_lm, s->capu);
     for (int q = 0; q < na; q++) {
         const double *restrict z = s->ct[s->act[q]].z, u = s->capu[q];
         for (int i = lo; i < n; i++)

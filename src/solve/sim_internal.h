@@ -174,6 +174,10 @@ struct vbi_sim {
     int *act;         /* list of active contact indices */
     int trial_valid;  /* the contacts' trial forces are those of s->x */
     double *cap, *capu;
+    /* the capacitance eliminated (small_factor) and whether it serves the
+     * next solve of the same set: cap_act[0..cap_na) (contact.c) */
+    double *cap_lm;
+    int *cap_piv, *cap_act, cap_na, cap_kept;
     /* state */
     double *x, *xd, *xdd, *xn, *b0, *y, *w, *t1, *t2;
     /* responses */
