@@ -7,8 +7,9 @@ each case, in rounds A B C A B C ... after one warm-up round (a drift of the
 shared machine's speed falls on all alike): VBI-2D under Octave, `vbi run`
 with the fem solver, `vbi run` with the modal solver (10 modes). Each run is
 a whole process: wall time from fork to exit and CPU time (user + system of
-all its threads, from wait4). Solver time is VBI-2D's tic/toc around its
-coupled solver and vbi's timing.integration_s (--json). Every figure is the
+all its threads, from wait4). Solver time is the CPU time (Octave's
+cputime) of VBI-2D's coupled solver call and vbi's timing.integration_s
+(--json; wall time, but short, so its minimum is close to its CPU time). Every figure is the
 minimum over the rounds; a ratio is VBI-2D's minimum over vbi's.
 
 Physics: the peak downward mid-span deflection of VBI-2D and of vbi fem
@@ -89,6 +90,9 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--scan-rounds", type=int, default=2)
     ap.add_argument("--scan", default="10:30:1.25", help="m/s FROM:TO:STEP")
+    ap.add_argument("--mdyn", help="MDyn checkout (peer side of the MDyn cases)")
+    ap.add_argument("--mdyn-python", default="/usr/bin/python3")
+    ap.add_argument("--mdyn-path", default="", help="PYTHONPATH for MDyn (shims)")
     a = ap.parse_args()
     peer = a.octave is not None
     env = dict(os.environ)
@@ -113,7 +117,7 @@ def main():
                 out, wall, cpu = timed(c, env)
                 if k == "VBI-2D":
                     f = parse_peer(out)
-                    peak, solver = float(f["peak_mid_m"]), float(f["solver_s"])
+                    peak, solver = float(f["peak_mid_m"]), float(f["solver_cpu_s"])
                 else:
                     d = json.loads(out)
                     peak = d["deflection"]["down"]["dynamic_max"]
@@ -187,8 +191,85 @@ def main():
                      min(x[0] for x in res["VBI-2D"]) / min(x[0] for x in res["vbi scan"])))
         else:
             failed = True
+    failed |= mdyn_cases(a, env)
     print("load average %s" % " ".join(open("/proc/loadavg").read().split()[:3]))
     return 1 if failed else 0
+
+
+# MDyn (A. Camara, github.com/AlfredoCamaraC/MDyn): modal superposition with
+# mode shapes from a file, here vbi's own modes of the same beam. MDyn
+# interpolates a mode linearly between nodes, vbi with the element's cubic:
+# on the first mode, which carries the peak, that differs by at most
+# (h^2/8)(pi/L)^2 = 1.2e-4 relative (h = 0.4 m, L = 40 m); halving MDyn's h
+# cuts the difference 4.3 times (bench/peers/README.md). So a force must
+# agree within MDYN_FORCE_TOL at any dt.
+MDYN_FORCE_TOL = 1.2e-4
+# The quarter car: MDyn integrates the vehicle over a step with the deck
+# response of the step before (staggered, first order in dt). Its peak moves
+# by 4.6e-4 from dt = 1 ms to 0.1 ms (by 4.3e-3 from 10 ms), so at 1 ms its
+# coupling error is about 4.6e-4 x 10/9 = 5.1e-4; with the interpolation's
+# 1.2e-4 and vbi's own 2e-5 the two may differ by 6.5e-4 at 1 ms: bound 7e-4
+# there. At MDyn's own 10 ms the difference (about 4.7e-3) is MDyn's
+# coupling error; it is printed, not bounded.
+MDYN_QUARTER_TOL_1MS = 7e-4
+MDYN_CASES = [("mdyn_force", "force"), ("mdyn_quarter", "quarter")]
+MDYN_DTS = ["0.01", "0.001"]
+
+
+def mdyn_cases(a, env):
+    failed = False
+    for cfg, name in MDYN_CASES:
+        path = os.path.join(a.dir, cfg + ".json")
+        peer = a.mdyn is not None
+        if peer:
+            modes = json.loads(timed([a.vbi, "modes", path, "--count", "10", "--json"], env)[0])
+            shapes = os.path.join(os.environ.get("TMPDIR", "/tmp"), "modes-" + name)
+            timed([a.vbi, "modes", path, "--count", "10", "--out", shapes], env)
+            penv = dict(env)
+            penv["MDYN_FREQ_HZ"] = ",".join(repr(v) for v in modes["frequencies_hz"])
+            penv["MDYN_XI"] = ",".join(repr(v) for v in modes["damping_ratios"])
+            penv["PYTHONPATH"] = a.mdyn_path
+            penv["MPLBACKEND"] = "Agg"
+        for dt in MDYN_DTS:
+            cmds = {"modal": [a.vbi, "run", path, "--json", "--set", "analysis.dt=" + dt]}
+            if peer:
+                cmds["MDyn"] = [a.mdyn_python, os.path.join(a.dir, "mdyn", "mdyn_run.py"), a.mdyn,
+                                os.path.join(shapes, "mode_shapes.csv"), name, dt]
+            res = {k: [] for k in cmds}
+            for r in range(a.rounds + 1):
+                for k, c in cmds.items():
+                    out, wall, cpu = timed(c, penv if k == "MDyn" else env)
+                    if k == "MDyn":
+                        f = parse_peer(out)
+                        peak, solver = float(f["peak_mid_m"]), float(f["solver_cpu_s"])
+                    else:
+                        d = json.loads(out)
+                        peak = d["deflection"]["down"]["dynamic_max"]
+                        solver = d["timing"]["integration_s"]
+                    if r > 0:
+                        res[k].append((wall, cpu, solver, peak))
+            print("== MDyn case %s (bench/peers/%s.json), dt %s s, %d rounds" % (name, cfg, dt, a.rounds))
+            for k, v in res.items():
+                print("  %-7s peak %.12e m  process wall %9.4f s  cpu %9.4f s (median %9.4f)  solver %9.6f s"
+                      % (k, v[0][3], min(x[0] for x in v), min(x[1] for x in v),
+                         statistics.median(x[1] for x in v), min(x[2] for x in v)))
+            if not peer:
+                continue
+            d = rel(res["modal"][0][3], res["MDyn"][0][3])
+            tol = MDYN_FORCE_TOL if name == "force" else (MDYN_QUARTER_TOL_1MS if dt == "0.001" else None)
+            ok = tol is None or d <= tol
+            print("  peak: vbi modal - MDyn %.2e relative (%s)" % (
+                d, "not bounded at this dt: MDyn's coupling error" if tol is None else
+                "bound %.1e: %s" % (tol, "agree" if ok else "DISAGREE")))
+            if not ok:
+                failed = True
+                continue
+            print("  MDyn / vbi modal  process cpu %6.0f x  wall %6.0f x  solver %6.0f x (MDyn: CPU of its"
+                  " time loop; vbi: wall of its integration)"
+                  % (min(x[1] for x in res["MDyn"]) / min(x[1] for x in res["modal"]),
+                     min(x[0] for x in res["MDyn"]) / min(x[0] for x in res["modal"]),
+                     min(x[2] for x in res["MDyn"]) / min(x[2] for x in res["modal"])))
+    return failed
 
 
 TMP_OUT = os.path.join(os.environ.get("TMPDIR", "/tmp"), "vbi-peers-%d.out" % os.getpid())
