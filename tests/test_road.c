@@ -660,6 +660,100 @@ static void test_moving_average_through_create(void)
     vbi_road_destroy(r);
 }
 
+/* vbi_road_create builds the profile in two arrays (the spectrum's array
+ * reused for the grid samples, the transform's output for the filtered
+ * profile) and the filter sums a block of outputs at a time. Against the
+ * pieces composed the plain way -- vbi_road_lines, the spectrum packed for
+ * vbi_road_c2r, the periodic samples copied out, the moving average summed
+ * output by output with the filter's own weights (its impulse response) --
+ * the profile must be the same bits: the same operations on the same
+ * numbers in the same order, so no tolerance. Cases: the seed case's road
+ * (n_fft = 16384, a 0.24 m patch), a range wholly right of the abutment
+ * whose period is set by the band's lower end (n_fft = 5000 > n = 2931)
+ * with a patch of 18.5 samples, and a band up to the Nyquist frequency (its
+ * line carried, n_fft = 20160 = 2^6 3^2 5 7). */
+static void test_create_equals_pieces(void)
+{
+    struct { double x0, x1, dx, a, n2; char cls; uint64_t seed; } c[] = {
+        {-106.51, 56.51, 0.01, 0.24, 10.0, 'B', 1},
+        {3.3, 61.9, 0.02, 0.37, 12.0, 'D', 0x5eed},
+        {-50.0, 150.0, 0.01, 0.1, 50.0, 'C', 7},
+    };
+    for (size_t t = 0; t < sizeof c / sizeof c[0]; t++) {
+        vbi_road_params p;
+        vbi_road_params_default(&p);
+        vbi_road_class_gd(c[t].cls, &p.gd_n0, NULL, NULL, NULL);
+        p.spacing = c[t].dx;
+        p.moving_average = c[t].a;
+        p.band[1] = c[t].n2;
+        p.seed = c[t].seed;
+        vbi_road *r = make_road(&p, c[t].x0, c[t].x1);
+        CHECK(r != NULL);
+        if (!r)
+            continue;
+        const double *z;
+        const size_t n = vbi_road_samples(r, &z, NULL, NULL);
+
+        /* the grid of road.c's head comment */
+        const double dx = c[t].dx;
+        const long long j_lo = (long long)floor(c[t].x0 / dx + 1e-9);
+        const long long j_hi = (long long)ceil(c[t].x1 / dx - 1e-9);
+        const size_t reach = vbi_road_ma_reach(c[t].a, dx), nn = (size_t)(j_hi - j_lo + 1);
+        const size_t n_ext = nn + 2 * reach, nf = vbi_road_fft_length(n_ext, dx, p.band[0]);
+        CHECK(n == nn && nf > 0);
+        const size_t h = nf / 2;
+        double *amp = malloc((h + 1) * sizeof *amp), *ph = malloc((h + 1) * sizeof *ph);
+        double(*Y)[2] = malloc((h + 1) * sizeof *Y);
+        double *sy = malloc(nf * sizeof *sy), *ext = malloc(n_ext * sizeof *ext);
+        double *imp = calloc(2 * reach + 1, sizeof *imp), *w = malloc((reach + 1) * sizeof *w);
+        double *wk = malloc((reach + 1) * sizeof *wk);
+        vbi_road_lines(nf, dx, p.gd_n0, p.waviness, p.band, p.seed, amp, ph);
+        Y[0][0] = Y[0][1] = 0.0;
+        for (size_t k = 1; k < h; k++) {
+            Y[k][0] = amp[k] != 0.0 ? 0.5 * amp[k] * cos(ph[k]) : 0.0;
+            Y[k][1] = amp[k] != 0.0 ? 0.5 * amp[k] * sin(ph[k]) : 0.0;
+        }
+        Y[h][0] = amp[h] * cos(ph[h]);
+        Y[h][1] = 0.0;
+        CHECK_INT(vbi_road_c2r(nf, Y, sy), 0);
+        const long long j_ext = j_lo - (long long)reach;
+        for (size_t i = 0; i < n_ext; i++) {
+            const long long j = (j_ext + (long long)i) % (long long)nf;
+            ext[i] = sy[j < 0 ? j + (long long)nf : j];
+        }
+        /* the weights: the response to a unit sample, w_j at j from it */
+        imp[reach] = 1.0;
+        vbi_road_ma_apply(imp, 2 * reach + 1, dx, c[t].a, wk, &w[0]);
+        for (size_t j = 1; j <= reach; j++) {
+            double one[1];
+            memset(imp, 0, (2 * reach + 1) * sizeof *imp);
+            imp[reach + j] = 1.0;
+            vbi_road_ma_apply(imp, 2 * reach + 1, dx, c[t].a, wk, one);
+            w[j] = one[0];
+        }
+        size_t differ = 0;
+        for (size_t m = 0; m < n; m++) {
+            const size_t i = m + reach;
+            double s = w[0] * ext[i];
+            for (size_t j = 1; j <= reach; j++)
+                s += w[j] * (ext[i - j] + ext[i + j]);
+            differ += memcmp(&s, &z[m], sizeof s) != 0;
+        }
+        CHECK_INT((long long)differ, 0);
+        if (differ)
+            fprintf(stderr, "  case %zu: %zu of %zu samples differ\n", t, differ, n);
+        free(amp);
+        free(ph);
+        free(Y);
+        free(sy);
+        free(ext);
+        free(imp);
+        free(w);
+        free(wk);
+        vbi_road_destroy(r);
+    }
+}
+
 /* ---- features, evaluation, files ---------------------------------------- */
 
 static void test_features_analytic(void)
@@ -871,7 +965,9 @@ static void test_alloc_failures(void)
     vbi_alloc_fail_after(-1);
     vbi_road *r = make_road(&p, -25.0, 61.3);
     const long n = vbi_alloc_fail_after(-1);
-    CHECK(r != NULL && n >= 5);
+    /* at least the road, its two sample arrays and the filter's weights
+     * (FFTW's own memory is not counted): the sweep below covers each */
+    CHECK(r != NULL && n >= 4);
     const double *z0;
     size_t n0 = vbi_road_samples(r, &z0, NULL, NULL);
     for (long k = 0; k <= n; k++) {
@@ -944,6 +1040,7 @@ int main(void)
     RUN(test_seeds_reproducible);
     RUN(test_moving_average_transfer);
     RUN(test_moving_average_through_create);
+    RUN(test_create_equals_pieces);
     RUN(test_features_analytic);
     RUN(test_sampled_eval);
     RUN(test_bad_inputs);

@@ -81,7 +81,10 @@ typedef struct vbi_case_given {
  * file arrays, which vbi_case_free releases.
  *
  * Initialisation: vbi_doc_to_case and vbi_case_copy fill the whole struct
- * (they need no zeroing before). A case built by hand must start zeroed
+ * (they need no zeroing before) except the vehicle slots beyond n_vehicles,
+ * which nothing reads: vbi_doc_to_case leaves them as they were (a struct
+ * on the stack is not touched there), vbi_case_copy copies them. A case
+ * built by hand must start zeroed
  * (vbi_case c = {0}; or memset) and then get vbi_road_params_default for
  * its road: vbi_case_free frees road_file_x/road_file_z, which must be NULL
  * unless they were allocated with the library's allocator, and counts a

@@ -1106,7 +1106,15 @@ static vbi_status resolve_vehicles(rd *r, vbi_case *c, double L, double approach
 static vbi_status doc_to_case(const vbi_doc *doc, vbi_case *c, vbi_error *err, int flags)
 {
     const int check_only = flags & DOC_CHECK_ONLY;
-    memset(c, 0, sizeof *c);
+    /* Everything but the vehicle slots, each of which read_vehicle zeroes
+     * as it fills it: the slots beyond n_vehicles (15 of 16 for one
+     * vehicle, 300 of the struct's 345 kB) are left as they were, as
+     * nothing reads them (vbi/case.h), rather than written for nothing --
+     * a case on the stack would take 75 first-touch page faults for them,
+     * most of the time of reading a configuration. */
+    const size_t head = offsetof(vbi_case, vehicles), tail = offsetof(vbi_case, road);
+    memset(c, 0, head);
+    memset((char *)c + tail, 0, sizeof *c - tail);
     rd rr = {doc, err, "", check_only};
     rd *r = &rr;
     vbi_status st;

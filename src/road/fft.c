@@ -29,6 +29,23 @@
 #include "common/alloc.h"
 #include "road/road_internal.h"
 
+int vbi_road_hc2r(size_t n, double *hc, double *out)
+{
+    if (n < 2 || n % 2 != 0 || n > (size_t)1 << 30)
+        return -1;
+    road_planner_lock();
+    fftw_plan plan = fftw_plan_r2r_1d((int)n, hc, out, FFTW_HC2R,
+                                      FFTW_ESTIMATE | FFTW_NO_SIMD | FFTW_DESTROY_INPUT);
+    road_planner_unlock();
+    if (!plan)
+        return -2;
+    fftw_execute(plan);
+    road_planner_lock();
+    fftw_destroy_plan(plan);
+    road_planner_unlock();
+    return 0;
+}
+
 int vbi_road_c2r(size_t n, double (*Y)[2], double *out)
 {
     if (n < 2 || n % 2 != 0 || n > (size_t)1 << 30)
@@ -43,19 +60,7 @@ int vbi_road_c2r(size_t n, double (*Y)[2], double *out)
         hc[n - k] = Y[k][1];
     }
     hc[half] = Y[half][0];
-
-    road_planner_lock();
-    fftw_plan plan = fftw_plan_r2r_1d((int)n, hc, out, FFTW_HC2R,
-                                      FFTW_ESTIMATE | FFTW_NO_SIMD | FFTW_DESTROY_INPUT);
-    road_planner_unlock();
-    if (!plan) {
-        vbi_free(hc);
-        return -2;
-    }
-    fftw_execute(plan);
-    road_planner_lock();
-    fftw_destroy_plan(plan);
-    road_planner_unlock();
+    const int rc = vbi_road_hc2r(n, hc, out);
     vbi_free(hc);
-    return 0;
+    return rc;
 }

@@ -78,11 +78,23 @@ void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, doub
     for (size_t j = 0; j <= reach; j++)
         w[j] /= total;
 
-    for (size_t m = 0; m + 2 * reach < n; m++) {
-        const size_t i = m + reach;
-        double s = w[0] * z[i];
-        for (size_t j = 1; j <= reach; j++)
-            s += w[j] * (z[i - j] + z[i + j]);
-        out[m] = s;
+    /* out[m] = w_0 z_i + sum_{j=1}^{reach} w_j (z_{i-j} + z_{i+j}), i = m + reach,
+     * summed in that order of j for every m, a block of outputs at a time
+     * with j outside: the blocks' sums are independent of one another, so
+     * they proceed side by side instead of waiting on one chain of adds,
+     * and each output is the same sum, bit for bit, as summed alone. */
+    enum { BLOCK = 256 };
+    const size_t n_out = n > 2 * reach ? n - 2 * reach : 0;
+    for (size_t m0 = 0; m0 < n_out; m0 += BLOCK) {
+        const size_t nb = n_out - m0 < BLOCK ? n_out - m0 : BLOCK;
+        const double *c = z + m0 + reach;
+        double *o = out + m0;
+        for (size_t k = 0; k < nb; k++)
+            o[k] = w[0] * c[k];
+        for (size_t j = 1; j <= reach; j++) {
+            const double wj = w[j], *left = c - j, *right = c + j;
+            for (size_t k = 0; k < nb; k++)
+                o[k] += wj * (left[k] + right[k]);
+        }
     }
 }

@@ -39,7 +39,7 @@ struct vbi_road {
     double x0;           /* m, position of z[0] = j_lo dx                      */
     double dx;           /* m                                                  */
     size_t n;            /* samples, n >= 2, cover [x_from, x_to]              */
-    double *z;           /* m, the profile after filtering                     */
+    double *z;           /* m, the profile after filtering (n of its places)   */
 };
 
 void vbi_road_params_default(vbi_road_params *p)
@@ -401,16 +401,19 @@ vbi_status vbi_road_create(const vbi_road_params *p, double x_from, double x_to,
         memcpy(road->features, p->features, (size_t)p->n_features * sizeof p->features[0]);
     road->analytic = (p->gd_n0 == 0.0 && p->file_n == 0 && reach == 0);
 
-    ext = vbi_calloc(n_ext, sizeof *ext);
-    if (!ext)
-        goto nomem;
-
+    /* Two arrays of n_fft >= n_ext >= n samples serve the whole build: the
+     * spectrum, transformed into `synth`, leaves its array free to hold the
+     * grid's samples (ext), and `synth`, once copied out, receives the
+     * filtered profile (road->z then has n_fft >= n places, n used).
+     * Every further array would cost its first touch (about 3 us a page on
+     * the reference machine, more than the arithmetic that fills it). */
     if (n_fft > 0) {
+        ext = vbi_malloc(n_fft, sizeof *ext);
         synth = vbi_malloc(n_fft, sizeof *synth);
-        if (!synth)
+        if (!ext || !synth)
             goto nomem;
-        st = vbi_road_synthesize(n_fft, dx, p->gd_n0, p->waviness, p->band, p->seed, synth,
-                                 err);
+        st = vbi_road_synthesize_into(n_fft, dx, p->gd_n0, p->waviness, p->band, p->seed, ext,
+                                      synth, err);
         if (st != VBI_OK)
             goto fail;
         /* Sample j of the periodic line sum is synth[j mod n_fft]. */
@@ -419,8 +422,10 @@ vbi_status vbi_road_create(const vbi_road_params *p, double x_from, double x_to,
             long long j = (j_ext + (long long)i) % nf;
             ext[i] = synth[j < 0 ? j + nf : j];
         }
-        vbi_free(synth);
-        synth = NULL;
+    } else {
+        ext = vbi_calloc(n_ext, sizeof *ext);
+        if (!ext)
+            goto nomem;
     }
     if (p->file_n > 0)
         add_file(p, j_ext, n_ext, dx, ext);
@@ -432,14 +437,20 @@ vbi_status vbi_road_create(const vbi_road_params *p, double x_from, double x_to,
 
     if (reach > 0) {
         work = vbi_malloc(reach + 1, sizeof *work);
-        road->z = vbi_malloc(n, sizeof *road->z);
+        road->z = synth ? synth : vbi_malloc(n, sizeof *road->z);
+        synth = NULL;
         if (!work || !road->z)
             goto nomem;
         vbi_road_ma_apply(ext, n_ext, dx, a, work, road->z);
         vbi_free(work);
+        work = NULL;
         vbi_free(ext);
+        ext = NULL;
     } else {
         road->z = ext;
+        ext = NULL;
+        vbi_free(synth);
+        synth = NULL;
     }
     *out = road;
     return VBI_OK;

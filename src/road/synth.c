@@ -92,6 +92,24 @@ size_t vbi_road_fft_length(size_t n_grid, double dx, double n_low)
     return n <= VBI_ROAD_MAX_SAMPLES ? n : 0;
 }
 
+/* Line k (1 <= k <= n_fft/2) of vbi_road_lines from its uniform u: the one
+ * definition both vbi_road_lines and vbi_road_synthesize use, so the
+ * synthesis sums exactly the lines the tests check. */
+static void road_line(size_t k, size_t half, double dn, double gd_n0, double waviness,
+                      const double band[2], double u, double *amp, double *phase)
+{
+    const double lo = fmax(((double)k - 0.5) * dn, band[0]);
+    const double hi = fmin(((double)k + 0.5) * dn, band[1]);
+    const double a2 = 2.0 * vbi_road_psd_integral(gd_n0, waviness, lo, hi);
+    if (k < half) {
+        *amp = sqrt(a2);
+        *phase = 2.0 * M_PI * u;
+    } else {
+        *amp = sqrt(0.5 * a2);
+        *phase = (u < 0.5) ? 0.0 : M_PI;
+    }
+}
+
 void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
                     const double band[2], uint64_t seed, double *amp, double *phase)
 {
@@ -102,40 +120,23 @@ void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
 
     amp[0] = 0.0;
     phase[0] = 0.0;
-    for (size_t k = 1; k <= half; k++) {
-        /* One uniform per line whether or not it is in the band, so line k's
-         * phase depends on (seed, k) only. */
-        const double u = vbi_rng_uniform(&rng);
-        const double lo = fmax(((double)k - 0.5) * dn, band[0]);
-        const double hi = fmin(((double)k + 0.5) * dn, band[1]);
-        const double a2 = 2.0 * vbi_road_psd_integral(gd_n0, waviness, lo, hi);
-        if (k < half) {
-            amp[k] = sqrt(a2);
-            phase[k] = 2.0 * M_PI * u;
-        } else {
-            amp[k] = sqrt(0.5 * a2);
-            phase[k] = (u < 0.5) ? 0.0 : M_PI;
-        }
-    }
+    /* One uniform per line whether or not it is in the band, so line k's
+     * phase depends on (seed, k) only. */
+    for (size_t k = 1; k <= half; k++)
+        road_line(k, half, dn, gd_n0, waviness, band, vbi_rng_uniform(&rng), &amp[k],
+                  &phase[k]);
 }
 
-vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double waviness,
-                               const double band[2], uint64_t seed, double *z,
-                               vbi_error *err)
+vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, double waviness,
+                                    const double band[2], uint64_t seed, double *hc, double *z,
+                                    vbi_error *err)
 {
-    vbi_status st = VBI_OK;
+    if (n_fft < 2 || n_fft % 2 != 0 || n_fft > VBI_ROAD_MAX_SAMPLES)
+        return vbi_error_set(err, VBI_EINVAL, "road: no transform of %zu points (odd)", n_fft);
     const size_t half = n_fft / 2;
-    double *amp = vbi_malloc(half + 1, sizeof *amp);
-    double *phase = vbi_malloc(half + 1, sizeof *phase);
-    double(*spec)[2] = vbi_malloc(half + 1, sizeof *spec);
-
-    if (!amp || !phase || !spec) {
-        st = vbi_error_set(err, VBI_ENOMEM,
-                           "road: out of memory for a %zu-point roughness synthesis", n_fft);
-        goto done;
-    }
-
-    vbi_road_lines(n_fft, dx, gd_n0, waviness, band, seed, amp, phase);
+    const double dn = 1.0 / ((double)n_fft * dx);
+    vbi_rng rng;
+    vbi_rng_seed(&rng, seed);
 
     /* The transform computes, unnormalised, out[j] = sum_{k=0}^{n-1} Y_k
      * e^{+2 pi i j k / n} with Y_{n-k} = conj(Y_k) implied (as FFTW's c2r,
@@ -143,28 +144,41 @@ vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double wav
      *   out[j] = Y_0 + sum_{k=1}^{n/2-1} 2 Re(Y_k e^{2 pi i j k/n}) + Re(Y_{n/2}) (-1)^j.
      * For z_j = sum_k A_k cos(2 pi j k/n + phi_k) that needs
      *   Y_k = (A_k / 2) e^{i phi_k}  (0 < k < n/2),  Y_{n/2} = A_{n/2} cos(phi_{n/2}),
-     * Y_0 = 0, and no 1/n factor. */
-    spec[0][0] = 0.0;
-    spec[0][1] = 0.0;
-    for (size_t k = 1; k < half; k++) {
-        /* lines outside the band (most of them: band[1] is far below the
-         * Nyquist frequency) are zero without their cosine and sine */
-        spec[k][0] = amp[k] != 0.0 ? 0.5 * amp[k] * cos(phase[k]) : 0.0;
-        spec[k][1] = amp[k] != 0.0 ? 0.5 * amp[k] * sin(phase[k]) : 0.0;
+     * Y_0 = 0, and no 1/n factor; stored straight into the halfcomplex
+     * array of vbi_road_hc2r (hc[k] = Re Y_k, hc[n-k] = Im Y_k), each line
+     * made (vbi_road_lines' draws, in its order) and used at once. */
+    hc[0] = 0.0;
+    for (size_t k = 1; k <= half; k++) {
+        double amp, phase;
+        road_line(k, half, dn, gd_n0, waviness, band, vbi_rng_uniform(&rng), &amp, &phase);
+        if (k == half) {
+            hc[half] = amp * cos(phase);
+        } else if (amp != 0.0) {
+            hc[k] = 0.5 * amp * cos(phase);
+            hc[n_fft - k] = 0.5 * amp * sin(phase);
+        } else {
+            /* lines outside the band (most of them: band[1] is far below
+             * the Nyquist frequency) are zero without their cosine and sine */
+            hc[k] = 0.0;
+            hc[n_fft - k] = 0.0;
+        }
     }
-    spec[half][0] = amp[half] * cos(phase[half]);
-    spec[half][1] = 0.0;
+    if (vbi_road_hc2r(n_fft, hc, z))
+        return vbi_error_set(err, VBI_ENOMEM, "road: out of memory for a %zu-point transform",
+                             n_fft);
+    return VBI_OK;
+}
 
-    const int rc = vbi_road_c2r(n_fft, spec, z);
-    if (rc)
-        st = rc == -2 ? vbi_error_set(err, VBI_ENOMEM,
-                                      "road: out of memory for a %zu-point transform", n_fft)
-                      : vbi_error_set(err, VBI_EINVAL,
-                                      "road: no transform of %zu points (odd)", n_fft);
-
-done:
-    vbi_free(spec);
-    vbi_free(phase);
-    vbi_free(amp);
+vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double waviness,
+                               const double band[2], uint64_t seed, double *z,
+                               vbi_error *err)
+{
+    double *hc = vbi_malloc(n_fft, sizeof *hc);
+    if (!hc)
+        return vbi_error_set(err, VBI_ENOMEM,
+                             "road: out of memory for a %zu-point roughness synthesis", n_fft);
+    const vbi_status st =
+        vbi_road_synthesize_into(n_fft, dx, gd_n0, waviness, band, seed, hc, z, err);
+    vbi_free(hc);
     return st;
 }
