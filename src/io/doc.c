@@ -611,9 +611,14 @@ vbi_status vbi_doc_parse(const char *text, const char *name, const char *base_di
                          vbi_doc **out, vbi_error *err)
 {
     *out = NULL;
-    vbi_doc *doc = vbi_calloc(1, sizeof *doc);
+    /* The tables of include sources and --set paths are read up to their
+     * counts only, so they are not zeroed: 40 of the struct's 42 kB, ten
+     * first-touch page faults. */
+    vbi_doc *doc = vbi_malloc(1, sizeof *doc);
     if (!doc)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory loading %s", name);
+    doc->root = NULL;
+    doc->n_sources = doc->n_sets = doc->sets_applied = 0;
     snprintf(doc->name, sizeof doc->name, "%s", name);
     snprintf(doc->dir, sizeof doc->dir, "%s", base_dir ? base_dir : ".");
     vbi_status st = parse_json(text, name, &doc->root, err);

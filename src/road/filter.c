@@ -79,22 +79,32 @@ void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, doub
         w[j] /= total;
 
     /* out[m] = w_0 z_i + sum_{j=1}^{reach} w_j (z_{i-j} + z_{i+j}), i = m + reach,
-     * summed in that order of j for every m, a block of outputs at a time
-     * with j outside: the blocks' sums are independent of one another, so
-     * they proceed side by side instead of waiting on one chain of adds,
-     * and each output is the same sum, bit for bit, as summed alone. */
-    enum { BLOCK = 256 };
+     * summed in that order of j for every m, four outputs at a time: their
+     * sums are independent, so they proceed side by side instead of each
+     * waiting on its own chain of adds, and each is the same sum, bit for
+     * bit, as summed alone. */
     const size_t n_out = n > 2 * reach ? n - 2 * reach : 0;
-    for (size_t m0 = 0; m0 < n_out; m0 += BLOCK) {
-        const size_t nb = n_out - m0 < BLOCK ? n_out - m0 : BLOCK;
-        const double *c = z + m0 + reach;
-        double *o = out + m0;
-        for (size_t k = 0; k < nb; k++)
-            o[k] = w[0] * c[k];
+    size_t m = 0;
+    for (; m + 4 <= n_out; m += 4) {
+        const double *c = z + m + reach;
+        double s0 = w[0] * c[0], s1 = w[0] * c[1], s2 = w[0] * c[2], s3 = w[0] * c[3];
         for (size_t j = 1; j <= reach; j++) {
-            const double wj = w[j], *left = c - j, *right = c + j;
-            for (size_t k = 0; k < nb; k++)
-                o[k] += wj * (left[k] + right[k]);
+            const double wj = w[j], *l = c - j, *r = c + j;
+            s0 += wj * (l[0] + r[0]);
+            s1 += wj * (l[1] + r[1]);
+            s2 += wj * (l[2] + r[2]);
+            s3 += wj * (l[3] + r[3]);
         }
+        out[m] = s0;
+        out[m + 1] = s1;
+        out[m + 2] = s2;
+        out[m + 3] = s3;
+    }
+    for (; m < n_out; m++) {
+        const double *c = z + m + reach;
+        double s = w[0] * c[0];
+        for (size_t j = 1; j <= reach; j++)
+            s += w[j] * (*(c - j) + c[j]);
+        out[m] = s;
     }
 }

@@ -100,7 +100,8 @@ static void road_line(size_t k, size_t half, double dn, double gd_n0, double wav
 {
     const double lo = fmax(((double)k - 0.5) * dn, band[0]);
     const double hi = fmin(((double)k + 0.5) * dn, band[1]);
-    const double a2 = 2.0 * vbi_road_psd_integral(gd_n0, waviness, lo, hi);
+    /* (outside the band the cell is empty: the integral's 0 without calling it) */
+    const double a2 = hi > lo ? 2.0 * vbi_road_psd_integral(gd_n0, waviness, lo, hi) : 0.0;
     if (k < half) {
         *amp = sqrt(a2);
         *phase = 2.0 * M_PI * u;
