@@ -97,11 +97,15 @@ void solve_contacts_free(vbi_sim *s)
 
 vbi_status solve_contacts_locate(vbi_sim *s, double t, vbi_error *err)
 {
+    vbi_motion mo;
+    int moved = -1; /* the vehicle whose motion at t is in mo (its axles are consecutive) */
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
         const vbi_vehicle_params *vp = &s->veh[c->vehicle]->params;
-        vbi_motion mo;
-        vbi_vehicle_motion(vp, s->b->length, t, &mo);
+        if (c->vehicle != moved) {
+            vbi_vehicle_motion(vp, s->b->length, t, &mo);
+            moved = c->vehicle;
+        }
         c->x = vbi_vehicle_axle_x(vp, mo.x, c->offset);
         c->velocity = mo.velocity;
         c->m = 0;
