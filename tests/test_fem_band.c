@@ -1,8 +1,9 @@
 /* The fem bridge's banded kernels (src/solve/bridge_fem.c): the Cholesky
  * solve against LAPACK's dpbtrs and its residual, the solve of a right-hand
  * side that starts at a later DOF, the written-out kd = 3 paths against the
- * general ones, and A x + B z against the column sweep it replaced. Random
- * symmetric band matrices from a fixed seed. */
+ * general ones, and A x + B z (band and diagonal storage) against the
+ * column sweep it replaced. Random symmetric band matrices from a fixed
+ * seed. */
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
@@ -153,14 +154,21 @@ static void test_band_symv2(void)
                 x[i] = 3.7 * vbi_rng_uniform(&r) - 1.2;
                 z[i] = 1e-3 * (vbi_rng_uniform(&r) - 0.4);
             }
-            solve_fem_band_symv2(n, kd, A, x, B, z, out);
+            solve_fem_band_symv2(n, kd, A, x, B, z, NULL, out);
             symv2_columns(n, kd, A, x, B, z, ref);
             /* the same terms in the same order per row: the same bits */
             CHECK(memcmp(out, ref, sizeof(double) * (size_t)n) == 0);
-            if (kd == 3) { /* the written-out rows against the general ones */
+            if (kd == 3) {
+                /* the written-out rows against the general ones */
                 double *Aw = widen(A, n, kd), *Bw = widen(B, n, kd);
-                solve_fem_band_symv2(n, kd + 1, Aw, x, Bw, z, ref);
+                solve_fem_band_symv2(n, kd + 1, Aw, x, Bw, z, NULL, ref);
                 CHECK(memcmp(out, ref, sizeof(double) * (size_t)n) == 0);
+                /* and from the diagonals, in simd lanes */
+                double *D = malloc(sizeof(double) * 14 * (size_t)n);
+                solve_fem_band_diagonals(n, A, B, D);
+                solve_fem_band_symv2(n, kd, A, x, B, z, D, ref);
+                CHECK(memcmp(out, ref, sizeof(double) * (size_t)n) == 0);
+                free(D);
                 free(Aw);
                 free(Bw);
             }

@@ -121,6 +121,12 @@ static vbi_status fem_setup(vbi_sim *s, vbi_error *err)
         return vbi_error_set(err, VBI_ENOTPOSDEF,
                              "bridge: the Newmark operator is not positive definite (%d)",
                              (int)info);
+    if (b->kd == 3) {
+        s->hist_diag = vbi_malloc(14 * nb, sizeof(double));
+        if (!s->hist_diag)
+            return vbi_error_set(err, VBI_ENOMEM, "out of memory for the FE operator");
+        solve_fem_band_diagonals(s->nb, b->M_band, b->K_band, s->hist_diag);
+    }
     return VBI_OK;
 }
 
@@ -147,14 +153,34 @@ static inline double symv2_row(int n, int kd, const double *A, const double *x, 
     return acc;
 }
 
+/* Where row i's terms sit in band storage at kd = 3, in the order
+ * symv2_row adds them: the diagonal, column i above it (rows i-3..i-1),
+ * row i right of it (columns i+1..i+3), as offsets from column i's start. */
+static const int symv2_band_at[7] = {3, 0, 1, 2, 6, 9, 12};
+/* and the column each multiplies, relative to i */
+static const int symv2_col_of[7] = {0, -3, -2, -1, 1, 2, 3};
+
+void solve_fem_band_diagonals(int n, const double *A, const double *B, double *D)
+{
+    for (int t = 0; t < 7; t++)
+        for (int i = 0; i < n; i++) {
+            const int j = i + symv2_col_of[t];
+            const int in = j >= 0 && j < n;
+            D[(size_t)t * n + i] = in ? A[4 * (size_t)i + symv2_band_at[t]] : 0;
+            D[(size_t)(7 + t) * n + i] = in ? B[4 * (size_t)i + symv2_band_at[t]] : 0;
+        }
+}
+
 /* out = A x + B z, row by row: each row is its own sum, with its terms in
  * the order the earlier column sweep added them (diagonal, the column above
  * it, then the columns right of it), so the result is the same to the bit;
  * but no row waits for another, where the sweep added every column into
  * the rows above it through memory. At kd = 3 the inner rows are written
- * out. */
+ * out, from the diagonals D when given: then each term is a contiguous
+ * load and the rows go in simd lanes (each lane one row's sum, in the same
+ * order). */
 void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const double *B,
-                          const double *z, double *out)
+                          const double *z, const double *D, double *out)
 {
     if (kd != 3 || n < 7) {
         for (int i = 0; i < n; i++)
@@ -163,18 +189,41 @@ void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const
     }
     for (int i = 0; i < 3; i++)
         out[i] = symv2_row(n, kd, A, x, B, z, i);
-    for (int i = 3; i < n - 3; i++) {
-        const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
-        /* column i: a[0..3] = A(i-3..i, i); row i: a[6] = A(i, i+1),
-         * a[9] = A(i, i+2), a[12] = A(i, i+3) */
-        double acc = a[3] * x[i] + b[3] * z[i];
-        acc += a[0] * x[i - 3] + b[0] * z[i - 3];
-        acc += a[1] * x[i - 2] + b[1] * z[i - 2];
-        acc += a[2] * x[i - 1] + b[2] * z[i - 1];
-        acc += a[6] * x[i + 1] + b[6] * z[i + 1];
-        acc += a[9] * x[i + 2] + b[9] * z[i + 2];
-        acc += a[12] * x[i + 3] + b[12] * z[i + 3];
-        out[i] = acc;
+    if (D) {
+        const size_t m = (size_t)n;
+        const double *restrict a0 = D, *restrict a1 = D + m, *restrict a2 = D + 2 * m,
+                               *restrict a3 = D + 3 * m, *restrict a4 = D + 4 * m,
+                               *restrict a5 = D + 5 * m, *restrict a6 = D + 6 * m;
+        const double *restrict b0 = D + 7 * m, *restrict b1 = D + 8 * m,
+                               *restrict b2 = D + 9 * m, *restrict b3 = D + 10 * m,
+                               *restrict b4 = D + 11 * m, *restrict b5 = D + 12 * m,
+                               *restrict b6 = D + 13 * m;
+        double *restrict o = out;
+#pragma omp simd
+        for (int i = 3; i < n - 3; i++) {
+            double acc = a0[i] * x[i] + b0[i] * z[i];
+            acc += a1[i] * x[i - 3] + b1[i] * z[i - 3];
+            acc += a2[i] * x[i - 2] + b2[i] * z[i - 2];
+            acc += a3[i] * x[i - 1] + b3[i] * z[i - 1];
+            acc += a4[i] * x[i + 1] + b4[i] * z[i + 1];
+            acc += a5[i] * x[i + 2] + b5[i] * z[i + 2];
+            acc += a6[i] * x[i + 3] + b6[i] * z[i + 3];
+            o[i] = acc;
+        }
+    } else {
+        for (int i = 3; i < n - 3; i++) {
+            const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
+            /* column i: a[0..3] = A(i-3..i, i); row i: a[6] = A(i, i+1),
+             * a[9] = A(i, i+2), a[12] = A(i, i+3) */
+            double acc = a[3] * x[i] + b[3] * z[i];
+            acc += a[0] * x[i - 3] + b[0] * z[i - 3];
+            acc += a[1] * x[i - 2] + b[1] * z[i - 2];
+            acc += a[2] * x[i - 1] + b[2] * z[i - 1];
+            acc += a[6] * x[i + 1] + b[6] * z[i + 1];
+            acc += a[9] * x[i + 2] + b[9] * z[i + 2];
+            acc += a[12] * x[i + 3] + b[12] * z[i + 3];
+            out[i] = acc;
+        }
     }
     for (int i = n - 3; i < n; i++)
         out[i] = symv2_row(n, kd, A, x, B, z, i);
@@ -185,12 +234,17 @@ static void fem_history(vbi_sim *s, const double *d, const double *v, const doub
                         double *out)
 {
     const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
+    const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
+    double *restrict t1 = s->t1, *restrict t2 = s->t2;
+    /* elementwise: simd lanes compute each entry as the scalar loop would */
+#pragma omp simd
     for (int i = 0; i < s->nb; i++) {
-        const double cv = s->a1 * d[i] + v[i];
-        s->t1[i] = s->a0 * d[i] + s->a2 * v[i] + a[i] + al * cv;
-        s->t2[i] = be * cv;
+        const double cv = a1 * d[i] + v[i];
+        t1[i] = a0 * d[i] + a2 * v[i] + a[i] + al * cv;
+        t2[i] = be * cv;
     }
-    solve_fem_band_symv2(s->nb, s->b->kd, s->b->M_band, s->t1, s->b->K_band, s->t2, out);
+    solve_fem_band_symv2(s->nb, s->b->kd, s->b->M_band, t1, s->b->K_band, t2, s->hist_diag,
+                         out);
 }
 
 /* The element's free DOFs and their Hermite values at the contact. */
@@ -319,9 +373,11 @@ static void fem_contact_columns(vbi_sim *s)
                      *c1 = c->col[1] ? c->col[1] : c->colmem + 4 * nb,
                      *c2 = c->col[2] ? c->col[2] : c->colmem + 4 * nb,
                      *c3 = c->col[3] ? c->col[3] : c->colmem + 4 * nb;
-        const double *N = c->loc.N;
+        const double N0 = c->loc.N[0], N1 = c->loc.N[1], N2 = c->loc.N[2], N3 = c->loc.N[3];
+        double *restrict zr = z;
+#pragma omp simd
         for (size_t r = 0; r < nb; r++)
-            z[r] = N[0] * c0[r] + N[1] * c1[r] + N[2] * c2[r] + N[3] * c3[r];
+            zr[r] = N0 * c0[r] + N1 * c1[r] + N2 * c2[r] + N3 * c3[r];
     }
 }
 
@@ -521,6 +577,7 @@ static double fem_energy(vbi_sim *s)
 static void fem_release(vbi_sim *s)
 {
     vbi_free(s->A0band);
+    vbi_free(s->hist_diag);
     vbi_free(s->Mchol);
 }
 

@@ -12,8 +12,14 @@
 void solve_fem_band_solve(int n, int kd, const double *U, int first, double *b);
 
 /* out = A x + B z for symmetric A and B of order n in the same upper band
- * storage (kd superdiagonals). */
+ * storage (kd superdiagonals); at kd = 3, D (NULL or what
+ * solve_fem_band_diagonals made of A and B) gives the same bits faster. */
 void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const double *B,
-                          const double *z, double *out);
+                          const double *z, const double *D, double *out);
+
+/* D (14 n doubles) <- the 7 diagonals of A then of B (kd = 3), each row's
+ * terms in the order solve_fem_band_symv2 adds them, zero outside the
+ * matrix. */
+void solve_fem_band_diagonals(int n, const double *A, const double *B, double *D);
 
 #endif

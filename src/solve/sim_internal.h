@@ -160,6 +160,7 @@ struct vbi_sim {
     int bridge_live;
     /* bridge operator */
     double *A0band, *Mchol;
+    double *hist_diag; /* fem: M's and K's diagonals for the history (bridge_fem.c) */
     double *bdiag, *b2xw, *bw2, *ibw2;
     double *phiT; /* modal: n_dofs x k, row g = the k modes' values at FE DOF g */
     /* vehicles */
