@@ -3,7 +3,15 @@
  * measures the other processes too, the thread's CPU time mostly not. The
  * seed case on the modal path (10 modes, static correction) and on the fem
  * path at 40, 100 and 400 elements per span, histories off; the minimum over
- * repetitions is reported (contention only ever adds time).
+ * repetitions is reported (contention only ever adds time), the median
+ * beside it.
+ *
+ * The repetitions are spread over seconds (a 25 ms sleep between runs,
+ * which the thread's CPU clock does not count): this virtual machine's
+ * speed switches between two levels for seconds at a time even when the
+ * guest is idle (the same binary's modal step read 0.36 and 0.67 us in
+ * runs a minute apart, on either vCPU), and 20 back-to-back runs of 4 ms
+ * all fall in one level.
  *
  * Two figures per case: the whole vbi_run (set-up included) per step, and
  * the integration alone (vbi_results.integration_cpu_s: every step and the
@@ -28,6 +36,7 @@ static double cpu_now(void)
 
 typedef struct timing {
     double run, step; /* s per step: whole vbi_run, integration only */
+    double step_med;  /* the median of the integration's */
     long steps;
 } timing;
 
@@ -55,8 +64,13 @@ static timing per_step(const char *const *sets, int reps)
         fprintf(stderr, "bench_step_cpu: %s\n", err.msg);
         exit(1);
     }
-    timing best = {1e30, 1e30, 0};
+    timing best = {1e30, 1e30, 0, 0};
+    double *steps = malloc(sizeof(double) * (size_t)reps);
+    if (!steps)
+        exit(1);
     for (int r = 0; r < reps; r++) {
+        const struct timespec pause = {0, 25000000};
+        nanosleep(&pause, NULL);
         vbi_results res;
         const double t0 = cpu_now();
         if (vbi_run(&c, m, NULL, &res, &err)) {
@@ -68,10 +82,20 @@ static timing per_step(const char *const *sets, int reps)
         /* steps + 1 observations (step 0 too), steps integrations */
         if (t / (double)(res.steps + 1) < best.run)
             best.run = t / (double)(res.steps + 1);
-        if (res.integration_cpu_s / (double)res.steps < best.step)
-            best.step = res.integration_cpu_s / (double)res.steps;
+        steps[r] = res.integration_cpu_s / (double)res.steps;
+        if (steps[r] < best.step)
+            best.step = steps[r];
         vbi_results_free(&res);
     }
+    /* the median, by insertion sort (reps is small) */
+    for (int i = 1; i < reps; i++)
+        for (int j = i; j > 0 && steps[j - 1] > steps[j]; j--) {
+            const double t = steps[j];
+            steps[j] = steps[j - 1];
+            steps[j - 1] = t;
+        }
+    best.step_med = reps % 2 ? steps[reps / 2] : 0.5 * (steps[reps / 2 - 1] + steps[reps / 2]);
+    free(steps);
     vbi_model_destroy(m);
     vbi_case_free(&c);
     return best;
@@ -80,7 +104,7 @@ static timing per_step(const char *const *sets, int reps)
 int main(int argc, char **argv)
 {
     vbi_blas_single_thread();
-    const int reps = argc > 1 ? atoi(argv[1]) : 20;
+    const int reps = argc > 1 && atoi(argv[1]) > 0 ? atoi(argv[1]) : 60;
     const char *modal[] = {"output.histories=false", NULL};
     const char *fem40[] = {"output.histories=false", "analysis.solver=fem", NULL};
     const char *fem100[] = {"output.histories=false", "analysis.solver=fem",
@@ -97,10 +121,10 @@ int main(int argc, char **argv)
     const timing e = per_step(fem400, reps / 4 > 0 ? reps / 4 : 1);
     printf("fem, 800 DOFs     %8.3f us/step\n", 1e6 * e.run);
     printf("integration only (the step and its observation, set-up left out):\n");
-    printf("modal (10 modes)  %8.3f us/step\n", 1e6 * a.step);
-    printf("fem, 80 DOFs      %8.3f us/step\n", 1e6 * b.step);
-    printf("fem, 200 DOFs     %8.3f us/step\n", 1e6 * d.step);
-    printf("fem, 800 DOFs     %8.3f us/step\n", 1e6 * e.step);
+    printf("modal (10 modes)  %8.3f us/step  (median %.3f)\n", 1e6 * a.step, 1e6 * a.step_med);
+    printf("fem, 80 DOFs      %8.3f us/step  (median %.3f)\n", 1e6 * b.step, 1e6 * b.step_med);
+    printf("fem, 200 DOFs     %8.3f us/step  (median %.3f)\n", 1e6 * d.step, 1e6 * d.step_med);
+    printf("fem, 800 DOFs     %8.3f us/step  (median %.3f)\n", 1e6 * e.step, 1e6 * e.step_med);
     printf("figure: modal_step_10modes_us %.3f us goal <= 0.25\n", 1e6 * a.step);
     printf("figure: fem_step_100el_us %.3f us goal <= 4\n", 1e6 * d.step);
     return 0;

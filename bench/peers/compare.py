@@ -265,7 +265,7 @@ def mdyn_cases(a, env):
                 failed = True
                 continue
             print("  MDyn / vbi modal  process cpu %6.0f x  wall %6.0f x  solver %6.0f x (MDyn: CPU of its"
-                  " time loop; vbi: wall of its integration)"
+                  " matrices and time loop; vbi: wall of its integration)"
                   % (min(x[1] for x in res["MDyn"]) / min(x[1] for x in res["modal"]),
                      min(x[0] for x in res["MDyn"]) / min(x[0] for x in res["modal"]),
                      min(x[2] for x in res["MDyn"]) / min(x[2] for x in res["modal"])))

@@ -11,7 +11,8 @@ through the environment, MDYN_FREQ_HZ and MDYN_XI (comma lists; compare.py
 sets them).
 CASE: "force" (a constant force, MDyn's MovingLoads.ConstantMovingLoads) or
 "quarter" (a mass on a spring, MDyn's MovingLoads.VBIvertical). Prints the
-peak downward mid-span deflection and the CPU seconds of the time loop.
+peak downward mid-span deflection and the CPU seconds of the set-up of the
+load and modal matrices together with the time loop.
 SAMPLING "nodes" (default) gives MDyn the modes at vbi's nodes; "all" at
 every point of the CSV (nodes and element midpoints, MDyn's own elements
 then half as long): MDyn interpolates a mode linearly between its nodes,
