@@ -987,7 +987,7 @@ static void document_numbers(const vbi_results *r, numbers_seen *ns)
     vbi_results_visit(r, &v);
 }
 
-/* The case `json` (NULL: the seed case) with `sets` applied, run on the
+/* The case `json` (NULL: the seed case; "@PATH": the file PATH) with `sets` applied, run on the
  * stepper's shortcuts (the bridge skipped while at rest and unloaded, the
  * fused free-vibration step and site responses, the capacitance kept while
  * the wheels are on the approach) and on
@@ -1002,8 +1002,9 @@ static void same_on_plain_path(const char *json, const char *const *sets)
     vbi_doc *doc = NULL;
     vbi_case c;
     memset(&c, 0, sizeof c);
-    vbi_status st = json ? vbi_doc_parse(json, "case.json", ".", &doc, &err)
-                         : vbi_doc_load(NULL, &doc, &err);
+    vbi_status st = !json        ? vbi_doc_load(NULL, &doc, &err)
+                    : json[0] == '@' ? vbi_doc_load(json + 1, &doc, &err)
+                                     : vbi_doc_parse(json, "case.json", ".", &doc, &err);
     for (int i = 0; !st && sets[i]; i++)
         st = vbi_doc_set(doc, sets[i], &err);
     if (!st)
@@ -1121,7 +1122,20 @@ static void shortcuts_are_bitwise(void)
         char json[4096];
         snprintf(json, sizeof json, SHORTCUT_CASE, "+x", 5.1, "-x", solvers[k], "true", "true");
         same_on_plain_path(json, none);
+        /* a braking vehicle (vehicle.acceleration, the pitching moment m a h) */
+        same_on_plain_path("@configs/braking_lorry.json", seed);
+        /* three continuous spans with a weakened segment, tyres that may
+         * pull, the modes chosen by "auto" */
+        const char *viaduct[] = {solver, "bridge.segments=[{\"from\": 10, \"to\": 12.5, "
+                                         "\"EI_factor\": 0.5}]",
+                                 "analysis.contact=linear", "analysis.modes=auto", NULL};
+        same_on_plain_path("@configs/viaduct_3span.json", viaduct);
     }
+    /* fem with wheels crossing a 0.5 m element in about one 20 ms step:
+     * their columns solved directly each step instead of kept */
+    const char *coarse_dt[] = {"analysis.solver=fem", "bridge.elements_per_span=100",
+                               "analysis.dt=0.02", NULL};
+    same_on_plain_path(NULL, coarse_dt);
 }
 
 /* The site-load sums field by field in registers (solve_site_loads, up to
