@@ -75,6 +75,26 @@ def parse_peer(out):
     sys.exit("compare: no result line from VBI-2D:\n" + out[-1000:])
 
 
+def case_rounds(cmds, rounds, peer, env_of):
+    """Each command of cmds once per round, interleaved, after a warm-up
+    round: {key: [(wall, cpu, solver, peak), ...]}. The command named peer
+    prints parse_peer's fields; the others are `vbi run --json`."""
+    res = {k: [] for k in cmds}
+    for r in range(rounds + 1):
+        for k, c in cmds.items():
+            out, wall, cpu = timed(c, env_of(k))
+            if k == peer:
+                f = parse_peer(out)
+                peak, solver = float(f["peak_mid_m"]), float(f["solver_cpu_s"])
+            else:
+                d = json.loads(out)
+                peak = d["deflection"]["down"]["dynamic_max"]
+                solver = d["timing"]["integration_s"]
+            if r > 0:  # round 0 is the warm-up
+                res[k].append((wall, cpu, solver, peak))
+    return res
+
+
 def rel(a, b):
     return abs(a - b) / abs(b)
 
@@ -111,19 +131,7 @@ def main():
                 "modal": [a.vbi, "run", path, "--json"] + MODAL}
         if peer:
             cmds["VBI-2D"] = octave + [os.path.join(a.dir, "octave", "peer_run.m"), name]
-        res = {k: [] for k in cmds}
-        for r in range(a.rounds + 1):
-            for k, c in cmds.items():
-                out, wall, cpu = timed(c, env)
-                if k == "VBI-2D":
-                    f = parse_peer(out)
-                    peak, solver = float(f["peak_mid_m"]), float(f["solver_cpu_s"])
-                else:
-                    d = json.loads(out)
-                    peak = d["deflection"]["down"]["dynamic_max"]
-                    solver = d["timing"]["integration_s"]
-                if r > 0:  # round 0 is the warm-up
-                    res[k].append((wall, cpu, solver, peak))
+        res = case_rounds(cmds, a.rounds, "VBI-2D", lambda k: env)
         print("== %s (bench/peers/%s.json), %d rounds" % (name, cfg, a.rounds))
         for k, v in res.items():
             print("  %-7s peak %.12e m  process wall %9.4f s  cpu %9.4f s (median %9.4f)  solver %9.6f s"
@@ -235,19 +243,7 @@ def mdyn_cases(a, env):
             if peer:
                 cmds["MDyn"] = [a.mdyn_python, os.path.join(a.dir, "mdyn", "mdyn_run.py"), a.mdyn,
                                 os.path.join(shapes, "mode_shapes.csv"), name, dt]
-            res = {k: [] for k in cmds}
-            for r in range(a.rounds + 1):
-                for k, c in cmds.items():
-                    out, wall, cpu = timed(c, penv if k == "MDyn" else env)
-                    if k == "MDyn":
-                        f = parse_peer(out)
-                        peak, solver = float(f["peak_mid_m"]), float(f["solver_cpu_s"])
-                    else:
-                        d = json.loads(out)
-                        peak = d["deflection"]["down"]["dynamic_max"]
-                        solver = d["timing"]["integration_s"]
-                    if r > 0:
-                        res[k].append((wall, cpu, solver, peak))
+            res = case_rounds(cmds, a.rounds, "MDyn", lambda k: penv if k == "MDyn" else env)
             print("== MDyn case %s (bench/peers/%s.json), dt %s s, %d rounds" % (name, cfg, dt, a.rounds))
             for k, v in res.items():
                 print("  %-7s peak %.12e m  process wall %9.4f s  cpu %9.4f s (median %9.4f)  solver %9.6f s"
