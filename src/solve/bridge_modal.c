@@ -49,6 +49,18 @@ static void modal_history(vbi_sim *s, const double *d, const double *v, const do
         out[j] = s->a0 * d[j] + s->a2 * v[j] + a[j] + s->b2xw[j] * (s->a1 * d[j] + v[j]);
 }
 
+/* c[0] a + c[1] b + c[2] d + c[3] e, summed from 0 in that order (the
+ * order of the general loop below, so both give the same bits). */
+static inline double sum4(const double c[4], double a, double b, double d, double e)
+{
+    double w = 0;
+    w += c[0] * a;
+    w += c[1] * b;
+    w += c[2] * d;
+    w += c[3] * e;
+    return w;
+}
+
 /* Every mode's value and slope at the contact. */
 static void modal_contact_vector(const vbi_sim *s, contact *c)
 {
@@ -73,24 +85,13 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
         const double *restrict r0 = row[0], *restrict r1 = row[1], *restrict r2 = row[2],
                                *restrict r3 = row[3];
         for (int j = 0; j < k; j++) {
-            double w = 0;
-            w += N[0] * r0[j];
-            w += N[1] * r1[j];
-            w += N[2] * r2[j];
-            w += N[3] * r3[j];
             idx[j] = j;
-            h[j] = w;
+            h[j] = sum4(N, r0[j], r1[j], r2[j], r3[j]);
         }
         /* the slope only enters the tyre damping's convective term (gdot) */
         if (c->ct > 0)
-            for (int j = 0; j < k; j++) {
-                double sl = 0;
-                sl += dN[0] * r0[j];
-                sl += dN[1] * r1[j];
-                sl += dN[2] * r2[j];
-                sl += dN[3] * r3[j];
-                dh[j] = sl;
-            }
+            for (int j = 0; j < k; j++)
+                dh[j] = sum4(dN, r0[j], r1[j], r2[j], r3[j]);
     } else {
         for (int j = 0; j < k; j++) {
             double w = 0;

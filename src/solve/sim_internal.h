@@ -218,6 +218,18 @@ void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, v
  * solve_site_loads_many is the plain form (any number of loads in the
  * site's element); solve_site_loads the same sums field by field in
  * registers. Inline: both bridges call it per site and step. */
+/* Field q of a section (VBI_SECTION_DEFLECTION..SHEAR order: deflection,
+ * slope, moment, shear), to read or to write. */
+static inline double solve_section_field(const vbi_section *v, int q)
+{
+    return q == 0 ? v->deflection : q == 1 ? v->slope : q == 2 ? v->moment : v->shear;
+}
+
+static inline double *solve_section_field_at(vbi_section *v, int q)
+{
+    return q == 0 ? &v->deflection : q == 1 ? &v->slope : q == 2 ? &v->moment : &v->shear;
+}
+
 static inline void solve_site_loads_many(const vbi_sim *s, const site *st, int load_fields,
                                          vbi_section *sta, vbi_section *dyn)
 {
@@ -249,25 +261,12 @@ static inline void solve_site_loads_many(const vbi_sim *s, const site *st, int l
             vd[q] += g[q] * s->loads[l].force;
         }
     }
-    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
-    double *out_d[4] = {NULL, NULL, NULL, NULL};
-    if (dyn) {
-        out_d[0] = &dyn->deflection;
-        out_d[1] = &dyn->slope;
-        out_d[2] = &dyn->moment;
-        out_d[3] = &dyn->shear;
-    }
     for (int q = 0; q < 4; q++)
         if (load_fields & (1 << q)) {
-            *out_s[q] = vs[q];
+            *solve_section_field_at(sta, q) = vs[q];
             if (dyn)
-                *out_d[q] = vd[q];
+                *solve_section_field_at(dyn, q) = vd[q];
         }
-}
-
-static inline double solve_section_field(const vbi_section *v, int q)
-{
-    return q == 0 ? v->deflection : q == 1 ? v->slope : q == 2 ? v->moment : v->shear;
 }
 
 #define SOLVE_OWN_LOADS 8 /* loads in a site's own element handled on the fast path */
@@ -291,14 +290,6 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
             unit.force = 1;
             vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &own[n_own++]);
         }
-    double *out_s[4] = {&sta->deflection, &sta->slope, &sta->moment, &sta->shear};
-    double *out_d[4] = {NULL, NULL, NULL, NULL};
-    if (dyn) {
-        out_d[0] = &dyn->deflection;
-        out_d[1] = &dyn->slope;
-        out_d[2] = &dyn->moment;
-        out_d[3] = &dyn->shear;
-    }
     /* field by field, the loads in order: each sum as solve_site_loads_many
      * forms it, in registers */
     for (int q = 0; q < 4; q++) {
@@ -325,9 +316,9 @@ static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_f
             vs += g * s->sloads[l].force;
             vd += g * s->loads[l].force;
         }
-        *out_s[q] = vs;
+        *solve_section_field_at(sta, q) = vs;
         if (dyn)
-            *out_d[q] = vd;
+            *solve_section_field_at(dyn, q) = vd;
     }
 }
 
