@@ -876,6 +876,49 @@ static void error_profile_too_short(void)
     rmdir(dir);
 }
 
+/* A coarse bridge with fewer DOFs than the 10 frequencies the results
+ * report: both solvers run on it (the model then holds every mode it has),
+ * "auto" takes the modes there are, and only an explicit modal count beyond
+ * the model is refused, naming that count. (It was refused on every solver
+ * as "analysis.modes: 10 modes asked for", a count nobody gave.) */
+static void coarse_bridge_has_fewer_modes(void)
+{
+    static const char *head =
+        "{ \"bridge\": { \"spans\": [21.3], \"elements_per_span\": 2, \"EI\": 7.9e9,"
+        " \"mass_per_length\": 2650 },"
+        " \"vehicle\": { \"axles\": [ { \"x\": 0, \"mass\": 4200, \"tyre_k\": 1.6e6 } ] },"
+        " \"analysis\": { \"speed_kmh\": 97, ";
+    char json[768];
+    vbi_results r;
+    /* 2 elements, 3 nodes x 2 DOFs less the two supports' deflections */
+    snprintf(json, sizeof json, "%s%s } }", head, "\"solver\": \"fem\", \"modes\": 10");
+    if (run_ok(json, &r)) {
+        CHECK_INT(r.n_bridge_freq, 4);
+        /* the FE frequency is an upper bound converging as h^4: one Hermite
+         * cubic with consistent mass is 11 % high (sqrt(120) against pi^2),
+         * so two are within 11/16 = 0.7 %: 1 % */
+        CHECK(r.bridge_freq_hz[0] > ss_omega(1, 21.3, 7.9e9, 2650) / (2 * PI));
+        CHECK_REL(r.bridge_freq_hz[0], ss_omega(1, 21.3, 7.9e9, 2650) / (2 * PI), 1e-2);
+        vbi_results_free(&r);
+    }
+    snprintf(json, sizeof json, "%s%s } }", head, "\"modes\": 3");
+    if (run_ok(json, &r)) {
+        CHECK_INT(r.modes, 3);
+        CHECK_INT(r.n_bridge_freq, 4);
+        vbi_results_free(&r);
+    }
+    snprintf(json, sizeof json, "%s%s } }", head, "\"modes\": \"auto\"");
+    if (run_ok(json, &r)) {
+        CHECK(r.modes >= 3 && r.modes <= 4); /* at least 3, at most the model's */
+        vbi_results_free(&r);
+    }
+    snprintf(json, sizeof json, "%s%s } }", head, "\"modes\": 5");
+    vbi_error err = {VBI_OK, ""};
+    CHECK_INT(run_json(json, NULL, &r, &err), VBI_EINVAL);
+    CHECK_STR_CONTAINS(err.msg,
+                       "analysis.modes: 5 modes asked for, but the bridge model has only 4 DOFs");
+}
+
 static void error_too_many_steps(void)
 {
     const char *json =
@@ -1460,6 +1503,7 @@ int main(void)
     RUN(error_no_vehicle);
     RUN(error_profile_too_short);
     RUN(error_too_many_steps);
+    RUN(coarse_bridge_has_fewer_modes);
     RUN(two_vehicles_superpose);
     RUN(allocation_failures);
     RUN(support_points_and_daf_magnitudes);

@@ -12,6 +12,9 @@
 #define VBI_AUTO_MODES_MIN_HZ 30.0
 #define VBI_AUTO_MODES_VEHICLE_FACTOR 1.5
 #define VBI_AUTO_MODES_MIN_COUNT 3
+/* Bridge frequencies the results report (bridge.frequencies_hz): the model
+ * always holds this many modes, or every mode of a smaller FE model. */
+#define VBI_REPORTED_MODES 10
 /* A mode is resolved by average acceleration with dt <= T/20 (period
  * elongation below 1 %: Bathe 2014, Fig. 9.3); warnings use f_res = 1/(20 dt). */
 #define VBI_DT_POINTS_PER_PERIOD 20.0

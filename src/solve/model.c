@@ -31,7 +31,11 @@ vbi_status vbi_model_create(const vbi_bridge_params *p, int min_modes, double f_
     if (st)
         goto fail;
     const int n = m->bridge->n_dofs;
+    /* min_modes is what the caller needs; the reported frequencies only ask
+     * for as many as the model has */
     int need = min_modes;
+    if (need < VBI_REPORTED_MODES)
+        need = VBI_REPORTED_MODES < n ? VBI_REPORTED_MODES : n;
     if (need < p->damping_modes[0])
         need = p->damping_modes[0];
     if (need < p->damping_modes[1])
@@ -95,6 +99,13 @@ static vbi_status vehicle_fmax(const vbi_case *c, double *f_max, vbi_error *err)
     return VBI_OK;
 }
 
+/* Whether `c` needs analysis.modes modes in full (an explicit count on the
+ * modal solver). */
+static int modes_owed(const vbi_case *c)
+{
+    return c->analysis.solver == VBI_SOLVER_MODAL && c->analysis.modes > 0;
+}
+
 vbi_status vbi_case_mode_needs(const vbi_case *c, int *min_modes, double *f_cut_hz,
                                vbi_error *err)
 {
@@ -106,8 +117,6 @@ vbi_status vbi_case_mode_needs(const vbi_case *c, int *min_modes, double *f_cut_
      * for "auto"); explicit counts add to that. */
     *f_cut_hz = fmax(VBI_AUTO_MODES_MIN_HZ, VBI_AUTO_MODES_VEHICLE_FACTOR * fv);
     *min_modes = c->analysis.modes > 0 ? c->analysis.modes : VBI_AUTO_MODES_MIN_COUNT;
-    if (*min_modes < 10)
-        *min_modes = 10; /* reported frequencies */
     return VBI_OK;
 }
 
@@ -115,8 +124,7 @@ int vbi_model_serves(const vbi_model *m, const vbi_case *c)
 {
     if (!solve_bridge_params_equal(&m->bridge->params, &c->bridge))
         return 0;
-    const int k = c->analysis.modes;
-    if (k > 0 && m->modes->count < k)
+    if (modes_owed(c) && m->modes->count < c->analysis.modes)
         return 0;
     /* "auto" and the warnings look at modes up to the vehicle cut-off */
     double fv;
@@ -189,6 +197,12 @@ vbi_status vbi_model_for_case(const vbi_case *c, int min_modes, vbi_model **out,
     vbi_status st = vbi_case_mode_needs(c, &kmin, &fcut, err);
     if (st)
         return st;
+    /* only an explicit analysis.modes of the modal solver is owed in full:
+     * "auto" takes at least VBI_AUTO_MODES_MIN_COUNT of the modes the model
+     * has (solve_modes_used), which vbi_model_create's floor provides, and
+     * fem uses the modes only for its damping and the reported frequencies */
+    if (!modes_owed(c))
+        kmin = 0;
     return vbi_model_create(&c->bridge, min_modes > kmin ? min_modes : kmin, fcut, out, err);
 }
 
