@@ -120,24 +120,26 @@ static vbi_status threads_ok(int threads, vbi_error *err)
     return VBI_OK;
 }
 
-vbi_status vbi_study_document(const vbi_doc *doc, int threads, char **json, vbi_error *err)
+/* What vbi_study_document and vbi_sobol_document differ in: the run and the
+ * writer of its document, over their own parameters and result. */
+typedef struct study_kind {
+    vbi_status (*run)(const vbi_case_source *src, void *ctx, const vbi_study_run_opts *opts,
+                      vbi_error *err);
+    void (*write)(vbi_jw *w, const vbi_doc *doc, void *ctx);
+} study_kind;
+
+/* Check the rest of the configuration, run and write the document. */
+static vbi_status kind_document(const vbi_doc *doc, int threads, const study_kind *k,
+                                void *ctx, char **json, vbi_error *err)
 {
-    *json = NULL;
-    vbi_status st = threads_ok(threads, err);
-    if (st)
-        return st;
-    vbi_study_params sp;
-    if ((st = vbi_doc_study(doc, &sp, err)))
-        return st;
     vbi_case base;
     vbi_case_source src;
-    vbi_study_result sr;
-    memset(&sr, 0, sizeof sr);
     /* also validates the rest of the configuration before any run */
-    if ((st = vbi_doc_case_source(doc, &base, &src, err)))
-        goto done;
+    vbi_status st = vbi_doc_case_source(doc, &base, &src, err);
+    if (st)
+        return st;
     const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-    st = vbi_study_run(&src, &sp, &opts, &sr, err);
+    st = k->run(&src, ctx, &opts, err);
     if (st) {
         vbi_doc_qualify_error(doc, err);
     } else {
@@ -145,15 +147,65 @@ vbi_status vbi_study_document(const vbi_doc *doc, int threads, char **json, vbi_
         vbi_jw w;
         st = report_begin(&b, &w, err);
         if (st == VBI_OK) {
-            vbi_study_write_document(&w, doc, &sp, &sr);
+            k->write(&w, doc, ctx);
             st = report_end(&b, &w, json, err);
         }
     }
     vbi_case_free(&base);
-done:
-    vbi_study_result_free(&sr);
-    vbi_study_params_free(&sp);
     return st;
+}
+
+typedef struct study_ctx {
+    vbi_study_params sp;
+    vbi_study_result sr;
+} study_ctx;
+
+static vbi_status study_kind_run(const vbi_case_source *src, void *ctx,
+                                 const vbi_study_run_opts *opts, vbi_error *err)
+{
+    study_ctx *c = ctx;
+    return vbi_study_run(src, &c->sp, opts, &c->sr, err);
+}
+
+static void study_kind_write(vbi_jw *w, const vbi_doc *doc, void *ctx)
+{
+    const study_ctx *c = ctx;
+    vbi_study_write_document(w, doc, &c->sp, &c->sr);
+}
+
+vbi_status vbi_study_document(const vbi_doc *doc, int threads, char **json, vbi_error *err)
+{
+    *json = NULL;
+    vbi_status st = threads_ok(threads, err);
+    if (st)
+        return st;
+    study_ctx c;
+    memset(&c.sr, 0, sizeof c.sr);
+    if ((st = vbi_doc_study(doc, &c.sp, err)))
+        return st;
+    static const study_kind kind = {study_kind_run, study_kind_write};
+    st = kind_document(doc, threads, &kind, &c, json, err);
+    vbi_study_result_free(&c.sr);
+    vbi_study_params_free(&c.sp);
+    return st;
+}
+
+typedef struct sobol_ctx {
+    vbi_sobol_params sp;
+    vbi_sobol_result so;
+} sobol_ctx;
+
+static vbi_status sobol_kind_run(const vbi_case_source *src, void *ctx,
+                                 const vbi_study_run_opts *opts, vbi_error *err)
+{
+    sobol_ctx *c = ctx;
+    return vbi_sobol_run(src, &c->sp, opts, &c->so, err);
+}
+
+static void sobol_kind_write(vbi_jw *w, const vbi_doc *doc, void *ctx)
+{
+    const sobol_ctx *c = ctx;
+    vbi_sobol_write_document(w, doc, &c->sp, &c->so);
 }
 
 vbi_status vbi_sobol_document(const vbi_doc *doc, int threads, char **json, vbi_error *err)
@@ -162,30 +214,12 @@ vbi_status vbi_sobol_document(const vbi_doc *doc, int threads, char **json, vbi_
     vbi_status st = threads_ok(threads, err);
     if (st)
         return st;
-    vbi_sobol_params sp;
-    if ((st = vbi_doc_sobol(doc, &sp, err)))
+    sobol_ctx c;
+    memset(&c.so, 0, sizeof c.so);
+    if ((st = vbi_doc_sobol(doc, &c.sp, err)))
         return st;
-    vbi_case base;
-    vbi_case_source src;
-    vbi_sobol_result so;
-    memset(&so, 0, sizeof so);
-    if ((st = vbi_doc_case_source(doc, &base, &src, err)))
-        goto done;
-    const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-    st = vbi_sobol_run(&src, &sp, &opts, &so, err);
-    if (st) {
-        vbi_doc_qualify_error(doc, err);
-    } else {
-        report_buffer b;
-        vbi_jw w;
-        st = report_begin(&b, &w, err);
-        if (st == VBI_OK) {
-            vbi_sobol_write_document(&w, doc, &sp, &so);
-            st = report_end(&b, &w, json, err);
-        }
-    }
-    vbi_case_free(&base);
-done:
-    vbi_sobol_result_free(&so);
+    static const study_kind kind = {sobol_kind_run, sobol_kind_write};
+    st = kind_document(doc, threads, &kind, &c, json, err);
+    vbi_sobol_result_free(&c.so);
     return st;
 }
