@@ -1,15 +1,17 @@
 /* The fem bridge's banded kernels (src/solve/bridge_fem.c): the Cholesky
- * solve against LAPACK's dpbtrs and its residual, the solve of a right-hand
- * side that starts at a later DOF, the written-out kd = 3 paths against the
- * general ones, and A x + B z (band and diagonal storage) against the
- * column sweep it replaced. Random symmetric band matrices from a fixed
- * seed. */
+ * solve against LAPACK's dpbtrs (bitwise where the BLAS adds dot products
+ * in index order) and its residual, several right-hand sides in one pass
+ * against each alone, the written-out kd = 3 paths against the general
+ * ones, and A x + B z (band and diagonal storage) against the two
+ * vbi_band_symv calls and their sum it replaced. Random symmetric band
+ * matrices from a fixed seed. */
 #include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "blas_order.h"
 #include "common/rng.h"
 #include "harness.h"
 #include "solve/bridge_fem.h"
@@ -53,6 +55,10 @@ static void test_band_solve(void)
 {
     static const int sizes[] = {1, 2, 3, 4, 5, 6, 7, 11, 64, 203};
     static const int kds[] = {1, 2, 3, 5};
+    const int in_order = blas_dot_in_order();
+    if (!in_order)
+        fprintf(stderr, "test_band_solve: this BLAS adds dot products out of index order: "
+                        "against dpbtrs to round-off only\n");
     vbi_rng r;
     vbi_rng_seed(&r, 20261217);
     for (size_t a = 0; a < sizeof kds / sizeof *kds; a++)
@@ -68,14 +74,16 @@ static void test_band_solve(void)
                 b[i] = 2 * vbi_rng_uniform(&r) - 0.7;
             memcpy(x, b, sizeof(double) * (size_t)n);
             memcpy(ref, b, sizeof(double) * (size_t)n);
-            solve_fem_band_solve(n, kd, U, 0, x);
+            solve_fem_band_solve(n, kd, U, x);
             LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', n, kd, 1, U, kd + 1, ref, n);
+            /* dpbtrs's order of operations: its bits where its dot
+             * products add in index order (blas_order.h) */
+            if (in_order)
+                CHECK(memcmp(x, ref, sizeof(double) * (size_t)n) == 0);
             /* Both are backward stable substitutions with the same factor:
              * each within ~3 (kd + 1) eps cond(A) |x| of the exact solution,
              * cond(A) < 4 kd + 2 < 22, so they agree to 3 * 6 * 22 * 2 eps ~
-             * 1.8e-13 at kd = 5; OpenBLAS's Haswell, Zen and Sandybridge
-             * kernels give the same bits, its Prescott kernel sums the dot
-             * products in another order. */
+             * 1.8e-13 at kd = 5 whatever the BLAS's order. */
             double dmax = 0;
             for (int i = 0; i < n; i++)
                 dmax = fmax(dmax, fabs(x[i] - ref[i]));
@@ -92,22 +100,12 @@ static void test_band_solve(void)
                 res = fmax(res, fabs(Ax[i] - b[i]));
             }
             CHECK(res <= 8.0 * (kd + 1) * DBL_EPSILON * anorm * max_abs(n, x));
-            /* a right-hand side zero before `first`: the solve that starts
-             * there gives the bits of the whole solve */
-            const int first = n / 3;
-            for (int i = 0; i < first; i++)
-                b[i] = 0;
-            memcpy(x, b, sizeof(double) * (size_t)n);
-            memcpy(ref, b, sizeof(double) * (size_t)n);
-            solve_fem_band_solve(n, kd, U, first, x);
-            solve_fem_band_solve(n, kd, U, 0, ref);
-            CHECK(memcmp(x, ref, sizeof(double) * (size_t)n) == 0);
             /* the factor with a zero superdiagonal more takes the general
              * path; every extra term is an exact zero, so kd = 3's written-out
              * path must give the same bits */
             double *W = widen(U, n, kd);
             memcpy(ref, b, sizeof(double) * (size_t)n);
-            solve_fem_band_solve(n, kd + 1, W, first, ref);
+            solve_fem_band_solve(n, kd + 1, W, ref);
             CHECK(memcmp(x, ref, sizeof(double) * (size_t)n) == 0);
             free(W);
             free(A);
@@ -119,22 +117,53 @@ static void test_band_solve(void)
         }
 }
 
-/* The column sweep that solve_fem_band_symv2 replaced (bridge_fem.c before
- * issue 17's fem helper): out[j] from the diagonal up, its entries added
- * into the rows above. */
-static void symv2_columns(int n, int kd, const double *A, const double *x, const double *B,
-                          const double *z, double *out)
+/* Up to 9 right-hand sides in one call (lanes of 4, the last group
+ * short), some zero before a later DOF as a contact's are: each must have
+ * the bits of its own solve. */
+static void test_band_solve_many(void)
 {
-    for (int j = 0; j < n; j++) {
-        const int i0 = j - kd > 0 ? j - kd : 0;
-        double acc = BANDIJ(A, kd, j, j) * x[j] + BANDIJ(B, kd, j, j) * z[j];
-        for (int i = i0; i < j; i++) {
-            const double a = BANDIJ(A, kd, i, j), b = BANDIJ(B, kd, i, j);
-            out[i] += a * x[j] + b * z[j];
-            acc += a * x[i] + b * z[i];
-        }
-        out[j] = acc;
-    }
+    static const int sizes[] = {1, 3, 4, 5, 8, 37, 200};
+    static const int kds[] = {2, 3, 4};
+    enum { MAXR = 9 };
+    vbi_rng r;
+    vbi_rng_seed(&r, 27182818);
+    for (size_t a = 0; a < sizeof kds / sizeof *kds; a++)
+        for (size_t q = 0; q < sizeof sizes / sizeof *sizes; q++)
+            for (int nrhs = 1; nrhs <= MAXR; nrhs++) {
+                const int kd = kds[a], n = sizes[q];
+                double *U = random_band(&r, n, kd);
+                CHECK_INT(LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'U', n, kd, U, kd + 1), 0);
+                double *many = malloc(sizeof(double) * (size_t)n * MAXR),
+                       *one = malloc(sizeof(double) * (size_t)n * MAXR);
+                double *lane[MAXR];
+                for (int l = 0; l < nrhs; l++) {
+                    const int first = l % 2 ? (int)(vbi_rng_uniform(&r) * n) : 0;
+                    for (int i = 0; i < n; i++)
+                        many[(size_t)l * n + i] = i < first ? 0 : 3 * vbi_rng_uniform(&r) - 1.1;
+                    lane[l] = many + (size_t)l * n;
+                }
+                memcpy(one, many, sizeof(double) * (size_t)n * (size_t)nrhs);
+                solve_fem_band_solve_many(n, kd, U, nrhs, lane);
+                for (int l = 0; l < nrhs; l++)
+                    solve_fem_band_solve(n, kd, U, one + (size_t)l * n);
+                CHECK(memcmp(many, one, sizeof(double) * (size_t)n * (size_t)nrhs) == 0);
+                free(U);
+                free(many);
+                free(one);
+            }
+}
+
+/* fem_history's A x + B z as written when issue 17 began: two
+ * vbi_band_symv calls and their sum. */
+static void symv2_reference(int n, int kd, const double *A, const double *x, const double *B,
+                            const double *z, double *out)
+{
+    double *w = malloc(sizeof(double) * (size_t)n);
+    vbi_band_symv(n, kd, A, x, out);
+    vbi_band_symv(n, kd, B, z, w);
+    for (int i = 0; i < n; i++)
+        out[i] += w[i];
+    free(w);
 }
 
 static void test_band_symv2(void)
@@ -155,7 +184,7 @@ static void test_band_symv2(void)
                 z[i] = 1e-3 * (vbi_rng_uniform(&r) - 0.4);
             }
             solve_fem_band_symv2(n, kd, A, x, B, z, NULL, out);
-            symv2_columns(n, kd, A, x, B, z, ref);
+            symv2_reference(n, kd, A, x, B, z, ref);
             /* the same terms in the same order per row: the same bits */
             CHECK(memcmp(out, ref, sizeof(double) * (size_t)n) == 0);
             if (kd == 3) {
@@ -184,6 +213,7 @@ static void test_band_symv2(void)
 int main(void)
 {
     RUN(test_band_solve);
+    RUN(test_band_solve_many);
     RUN(test_band_symv2);
     return harness_finish();
 }

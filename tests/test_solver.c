@@ -15,6 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "blas_order.h"
 #include "harness.h"
 #include "history.h"
 #include "vbi/config.h"
@@ -544,15 +545,15 @@ static void modal_all_modes_is_fem(void)
     vbi_results_free(&rm);
 }
 
-/* The fem path keeps the columns A0^{-1} e_g of the element under each
- * wheel while the wheel stays in it and solves only the new ones when it
- * crosses, unless the wheel crosses an element in fewer than two steps,
- * when it solves z directly (bridge_fem.c). Both against the modal path
- * with all modes, which keeps nothing (the same system in another basis, so
- * round-off agreement as in modal_all_modes_is_fem, same 1e-9): at 144 km/h
- * and dt = 0.05 s a wheel moves 2 m a step, past a whole 1.71 m element
- * (direct); at 50 km/h, dt = 1 ms, the vehicle in -x enters each element
- * over its right node (kept columns); both on a rough road. */
+/* The fem path solves each wheel's z = A0^{-1} r_c from its element's
+ * contact vector every step, beside the free solution (bridge_fem.c), so
+ * nothing carries over when a wheel changes element. Wheels crossing
+ * elements at both extremes against the modal path with all modes (the
+ * same system in another basis, so round-off agreement as in
+ * modal_all_modes_is_fem, same 1e-9): at 144 km/h and dt = 0.05 s a wheel
+ * moves 2 m a step, past a whole 1.71 m element; at 50 km/h, dt = 1 ms, the
+ * vehicle in -x enters each element over its right node; both on a rough
+ * road. */
 #define CROSSING_CASE \
     "{ \"bridge\": { \"spans\": [27.4], \"elements_per_span\": 16, \"EI\": 1.93e10," \
     " \"mass_per_length\": 3350, \"damping\": { \"ratio\": 0.02, \"modes\": [1, 2] } }," \
@@ -1039,7 +1040,7 @@ static void document_numbers(const vbi_results *r, numbers_seen *ns)
  * must be bitwise the same, since the shortcuts only leave out arithmetic
  * whose result is exactly zero or do the same arithmetic in one pass. No
  * tolerance: a reordered sum would show here. */
-static void same_on_plain_path(const char *json, const char *const *sets)
+static void same_on_path(const char *json, const char *const *sets, int reference)
 {
     vbi_error err = {VBI_OK, ""};
     vbi_doc *doc = NULL;
@@ -1061,7 +1062,7 @@ static void same_on_plain_path(const char *json, const char *const *sets)
     vbi_results r[2];
     static numbers_seen ns[2];
     for (int plain = 0; plain <= 1; plain++) {
-        solve_plain_steps = plain;
+        solve_plain_steps = plain ? reference : 0;
         st = vbi_run(&c, NULL, NULL, &r[plain], &err);
         solve_plain_steps = 0;
         if (st)
@@ -1090,6 +1091,11 @@ static void same_on_plain_path(const char *json, const char *const *sets)
     vbi_results_free(&r[0]);
     vbi_results_free(&r[1]);
     vbi_case_free(&c);
+}
+
+static void same_on_plain_path(const char *json, const char *const *sets)
+{
+    same_on_path(json, sets, 1);
 }
 
 /* A sprung two-axle lorry with tyre dashpots (the slope rows of the
@@ -1174,11 +1180,45 @@ static void shortcuts_are_bitwise(void)
                                  "analysis.contact=linear", "analysis.modes=auto", NULL};
         same_on_plain_path("@configs/viaduct_3span.json", viaduct);
     }
-    /* fem with wheels crossing a 0.5 m element in about one 20 ms step:
-     * their columns solved directly each step instead of kept */
+    /* fem with wheels crossing a 0.5 m element in about one 20 ms step */
     const char *coarse_dt[] = {"analysis.solver=fem", "bridge.elements_per_span=100",
                                "analysis.dt=0.02", NULL};
     same_on_plain_path(NULL, coarse_dt);
+}
+
+/* The fem step against the step as issue 17 found it (solve_plain_steps =
+ * 2: the plain path, fem_history's two vbi_band_symv calls and their sum,
+ * and LAPACK's dpbtrs for y and for each wheel's z): every number and
+ * history cell bitwise the same where the BLAS adds dot products in index
+ * order (blas_order.h), which is dpbtrs's order the written-out
+ * substitutions follow. With another BLAS (OpenBLAS's Prescott kernel)
+ * dpbtrs itself rounds differently and no comparison is made. Cases: the
+ * seed lorry (2 wheels, so 3 right-hand sides side by side), two vehicles
+ * with tyre dashpots and a moving force, a wheel lifting off, three spans
+ * with tyres that may pull, 100 elements at dt 0.02 s, a 5-axle
+ * articulated lorry (6 right-hand sides: a second group of lanes). */
+static void fem_step_is_lapacks(void)
+{
+    if (!blas_dot_in_order()) {
+        fprintf(stderr, "fem_step_is_lapacks: this BLAS adds dot products out of index "
+                        "order: dpbtrs rounds otherwise, not compared\n");
+        return;
+    }
+    const char *fem[] = {"analysis.solver=fem", NULL};
+    const char *none[] = {NULL};
+    same_on_path(NULL, fem, 2);
+    char json[4096];
+    snprintf(json, sizeof json, SHORTCUT_CASE, "+x", 5.1, "-x", "fem", "true", "true");
+    same_on_path(json, none, 2);
+    char lift[4096];
+    snprintf(lift, sizeof lift, LIFT_OFF_APPROACH, "fem");
+    same_on_path(lift, none, 2);
+    const char *viaduct[] = {"analysis.solver=fem", "analysis.contact=linear", NULL};
+    same_on_path("@configs/viaduct_3span.json", viaduct, 2);
+    const char *coarse_dt[] = {"analysis.solver=fem", "bridge.elements_per_span=100",
+                               "analysis.dt=0.02", NULL};
+    same_on_path(NULL, coarse_dt, 2);
+    same_on_path("@configs/concrete_short_span.json", fem, 2);
 }
 
 /* The site-load sums field by field in registers (solve_site_loads, up to
@@ -1496,6 +1536,7 @@ int main(void)
     RUN(daf_tends_to_one);
     RUN(dt_second_order);
     RUN(energy_conserved_after_exit);
+    RUN(fem_step_is_lapacks);
     RUN(modal_all_modes_is_fem);
     RUN(fem_columns_across_elements);
     RUN(static_axle_loads_sum_to_weight);

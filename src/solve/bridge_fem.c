@@ -19,18 +19,19 @@
  *   x_i = y_i / U_ii, then y_k -= x_i U_ki for k = i-kd..i-1.
  * This is the order of operations of LAPACK's dpbtrs (a dot product and an
  * axpy per column of dtbsv), so the result has the bits of dpbtrs on
- * OpenBLAS's Haswell, Zen and Sandybridge kernels (its Prescott kernel sums
- * a dot product in another order, a round-off apart). At kd = 3 those are
- * calls of three flops each, and a column's result went through memory
- * before the next column read it: the kd = 3 path keeps the last three in
- * registers and takes 60 % of dpbtrs's time at n = 200 (both dpbtrs calls
- * of a step went; set-up keeps LAPACK). The divisions stay divisions (not
- * products with stored reciprocals) to keep the bits; their latency is the
- * chain that remains. */
-static void band_solve_any(int n, int kd, const double *U, int first, double *b)
+ * OpenBLAS's Haswell, Zen and Sandybridge kernels, whose ddot adds its
+ * products in index order (its Prescott kernel adds them in two
+ * interleaved partial sums, (p0 + p2) + p1 at kd = 3: a round-off apart).
+ * At kd = 3 those are calls of three flops each, and a column's result went
+ * through memory before the next column read it: the kd = 3 path keeps the
+ * last three in registers. The divisions stay divisions (not products with
+ * stored reciprocals) to keep the bits; their latency is the chain that
+ * remains, so the right-hand sides of a step go through one pass side by
+ * side (band_solve3_lanes): their chains are independent and overlap. */
+static void band_solve_any(int n, int kd, const double *U, double *b)
 {
     const size_t ld = (size_t)kd + 1;
-    for (int j = first; j < n; j++) {
+    for (int j = 0; j < n; j++) {
         const double *u = U + (size_t)j * ld; /* u[kd + i - j] = U_ij */
         const int i0 = j > kd ? j - kd : 0;
         double dot = 0;
@@ -47,61 +48,125 @@ static void band_solve_any(int n, int kd, const double *U, int first, double *b)
     }
 }
 
-static void band_solve3(int n, const double *U, int first, double *b)
+/* For the kernels whose callers pass constants (the lane count) or call
+ * them per row of a substitution: inlined whatever gcc's size heuristics
+ * say, so the lanes unroll into registers and no row is a call. */
+#if defined(__GNUC__)
+#define FEM_INLINE static inline __attribute__((always_inline))
+#else
+#define FEM_INLINE static inline
+#endif
+
+/* The most right-hand sides band_solve3_lanes takes in one pass. */
+#define FEM_LANES 4
+
+/* kd = 3, n > 3: the r right-hand sides b[0..r) (r <= FEM_LANES) in one
+ * pass, each lane with band_solve_any's operations in its order; r is a
+ * constant where it is inlined, so the lanes unroll into registers. */
+FEM_INLINE void band_solve3_lanes(int n, const double *U, int r, double *const *b)
 {
-    if (n <= 3) {
-        band_solve_any(n, 3, U, first, b);
-        return;
-    }
-    int j = first;
-    for (; j < 3; j++) { /* the first columns have fewer than kd entries */
-        double dot = 0;
-        for (int i = 0; i < j; i++)
-            dot += U[4 * (size_t)j + 3 + i - j] * b[i];
-        b[j] = (b[j] - dot) / U[4 * (size_t)j + 3];
-    }
-    double y3 = b[j - 3], y2 = b[j - 2], y1 = b[j - 1]; /* y_{j-3}, y_{j-2}, y_{j-1} */
-    for (; j < n; j++) {
+    double y3[FEM_LANES] = {0}, y2[FEM_LANES] = {0}, y1[FEM_LANES] = {0}; /* {0}: for gcc's -Wmaybe-uninitialized */
+    for (int j = 0; j < 3; j++) { /* the first columns have fewer than kd entries */
         const double *u = U + 4 * (size_t)j;
-        double dot = 0;
-        dot += u[0] * y3;
-        dot += u[1] * y2;
-        dot += u[2] * y1;
-        const double y = (b[j] - dot) / u[3];
-        b[j] = y;
-        y3 = y2;
-        y2 = y1;
-        y1 = y;
+#pragma GCC unroll 4
+        for (int l = 0; l < r; l++) {
+            double dot = 0;
+            for (int i = 0; i < j; i++)
+                dot += u[3 + i - j] * b[l][i];
+            b[l][j] = (b[l][j] - dot) / u[3];
+        }
+    }
+#pragma GCC unroll 4
+    for (int l = 0; l < r; l++) { /* y_{j-3}, y_{j-2}, y_{j-1} */
+        y3[l] = b[l][0];
+        y2[l] = b[l][1];
+        y1[l] = b[l][2];
+    }
+    for (int j = 3; j < n; j++) {
+        /* loaded once for the lanes (a lane's store might alias U) */
+        const double u0 = U[4 * (size_t)j], u1 = U[4 * (size_t)j + 1], u2 = U[4 * (size_t)j + 2],
+                     u3 = U[4 * (size_t)j + 3];
+#pragma GCC unroll 4
+        for (int l = 0; l < r; l++) {
+            double dot = 0;
+            dot += u0 * y3[l];
+            dot += u1 * y2[l];
+            dot += u2 * y1[l];
+            const double y = (b[l][j] - dot) / u3;
+            b[l][j] = y;
+            y3[l] = y2[l];
+            y2[l] = y1[l];
+            y1[l] = y;
+        }
     }
     /* c1, c2, c3: y_i, y_{i-1}, y_{i-2} with the updates of the x's above */
-    double c1 = b[n - 1], c2 = b[n - 2], c3 = b[n - 3];
-    int i = n - 1;
-    for (; i >= 3; i--) {
-        const double *u = U + 4 * (size_t)i;
-        const double x = c1 / u[3];
-        b[i] = x;
-        const double c4 = b[i - 3] - x * u[0];
-        c1 = c2 - x * u[2];
-        c2 = c3 - x * u[1];
-        c3 = c4;
+    double c1[FEM_LANES] = {0}, c2[FEM_LANES] = {0}, c3[FEM_LANES] = {0};
+#pragma GCC unroll 4
+    for (int l = 0; l < r; l++) {
+        c1[l] = b[l][n - 1];
+        c2[l] = b[l][n - 2];
+        c3[l] = b[l][n - 3];
     }
-    b[2] = c1;
-    b[1] = c2;
-    b[0] = c3;
-    for (; i >= 0; i--) {
-        const double x = b[i] / U[4 * (size_t)i + 3];
-        b[i] = x;
-        for (int k = 0; k < i; k++)
-            b[k] -= x * U[4 * (size_t)i + 3 + k - i];
+    for (int i = n - 1; i >= 3; i--) {
+        const double u0 = U[4 * (size_t)i], u1 = U[4 * (size_t)i + 1], u2 = U[4 * (size_t)i + 2],
+                     u3 = U[4 * (size_t)i + 3];
+#pragma GCC unroll 4
+        for (int l = 0; l < r; l++) {
+            const double x = c1[l] / u3;
+            b[l][i] = x;
+            const double c4 = b[l][i - 3] - x * u0;
+            c1[l] = c2[l] - x * u2;
+            c2[l] = c3[l] - x * u1;
+            c3[l] = c4;
+        }
+    }
+#pragma GCC unroll 4
+    for (int l = 0; l < r; l++) {
+        b[l][2] = c1[l];
+        b[l][1] = c2[l];
+        b[l][0] = c3[l];
+    }
+    for (int i = 2; i >= 0; i--) {
+        const double *u = U + 4 * (size_t)i;
+#pragma GCC unroll 4
+        for (int l = 0; l < r; l++) {
+            const double x = b[l][i] / u[3];
+            b[l][i] = x;
+            for (int k = 0; k < i; k++)
+                b[l][k] -= x * u[3 + k - i];
+        }
     }
 }
 
-void solve_fem_band_solve(int n, int kd, const double *U, int first, double *b)
+void solve_fem_band_solve_many(int n, int kd, const double *U, int nrhs, double *const *b)
 {
-    if (kd == 3) /* every Euler-Bernoulli beam: two DOFs per node, 4 per element */
-        band_solve3(n, U, first, b);
-    else
-        band_solve_any(n, kd, U, first, b);
+    if (kd != 3 || n <= 3) {
+        for (int l = 0; l < nrhs; l++)
+            band_solve_any(n, kd, U, b[l]);
+        return;
+    }
+    /* kd = 3: every Euler-Bernoulli beam, two DOFs per node, 4 per element */
+    for (int l = 0; l < nrhs; l += FEM_LANES) {
+        switch (nrhs - l < FEM_LANES ? nrhs - l : FEM_LANES) {
+        case 1:
+            band_solve3_lanes(n, U, 1, b + l);
+            break;
+        case 2:
+            band_solve3_lanes(n, U, 2, b + l);
+            break;
+        case 3:
+            band_solve3_lanes(n, U, 3, b + l);
+            break;
+        default:
+            band_solve3_lanes(n, U, 4, b + l);
+            break;
+        }
+    }
+}
+
+void solve_fem_band_solve(int n, int kd, const double *U, double *b)
+{
+    solve_fem_band_solve_many(n, kd, U, 1, &b);
 }
 
 static vbi_status fem_setup(vbi_sim *s, vbi_error *err)
@@ -132,33 +197,68 @@ static vbi_status fem_setup(vbi_sim *s, vbi_error *err)
 
 static void fem_solve(const vbi_sim *s, double *y)
 {
-    solve_fem_band_solve(s->nb, s->b->kd, s->A0band, 0, y);
+    if (s->plain == 2) /* the tests' reference (solve_plain_steps) */
+        LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', s->nb, s->b->kd, 1, s->A0band, s->b->kd + 1, y,
+                            s->nb);
+    else
+        solve_fem_band_solve(s->nb, s->b->kd, s->A0band, y);
 }
 
-/* Row i of out = A x + B z: the diagonal, then column i's entries above it
- * (rows i-kd..i-1), then row i's entries right of it (columns
- * i+1..i+kd), each as a x + b z added to one sum. */
-static inline double symv2_row(int n, int kd, const double *A, const double *x, const double *B,
-                               const double *z, int i)
+/* Row i of A x for symmetric A in upper band storage, as vbi_band_symv
+ * adds it: from 0, the entries of column i from row i-kd down to the
+ * diagonal, then those of row i right of it (columns i+1..i+kd). */
+static inline double symv_row(int n, int kd, const double *A, const double *x, int i)
 {
     const size_t ld = (size_t)kd + 1;
-    const double *a = A + (size_t)i * ld + kd, *bb = B + (size_t)i * ld + kd;
-    double acc = a[0] * x[i] + bb[0] * z[i];
-    for (int k = i > kd ? i - kd : 0; k < i; k++)
-        acc += a[k - i] * x[k] + bb[k - i] * z[k];
-    for (int j = i + 1; j < n && j <= i + kd; j++) {
-        const size_t e = (size_t)(kd + i - j) + (size_t)j * ld;
-        acc += A[e] * x[j] + B[e] * z[j];
-    }
+    const double *a = A + (size_t)i * ld + kd; /* a[k - i] = A_ki for k <= i */
+    double acc = 0;
+    for (int k = i > kd ? i - kd : 0; k <= i; k++)
+        acc += a[k - i] * x[k];
+    for (int j = i + 1; j < n && j <= i + kd; j++)
+        acc += A[(size_t)(kd + i - j) + (size_t)j * ld] * x[j];
     return acc;
 }
 
+/* Row i of A x + B z as fem_history's two vbi_band_symv calls and their sum
+ * make it (bridge_fem.c when issue 17 began): (A x)_i + (B z)_i. */
+static inline double symv2_row(int n, int kd, const double *A, const double *x, const double *B,
+                               const double *z, int i)
+{
+    return symv_row(n, kd, A, x, i) + symv_row(n, kd, B, z, i);
+}
+
+/* symv2_row at kd = 3 for an inner row (3 <= i < n - 3), written out. In
+ * column i's storage a[0..3] = A(i-3..i, i); row i's entries right of the
+ * diagonal are a[6] = A(i, i+1), a[9] = A(i, i+2), a[12] = A(i, i+3). */
+FEM_INLINE double symv3_inner(const double *A, const double *x, const double *B,
+                                 const double *z, int i)
+{
+    const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
+    double ax = 0, bz = 0;
+    ax += a[0] * x[i - 3];
+    ax += a[1] * x[i - 2];
+    ax += a[2] * x[i - 1];
+    ax += a[3] * x[i];
+    ax += a[6] * x[i + 1];
+    ax += a[9] * x[i + 2];
+    ax += a[12] * x[i + 3];
+    bz += b[0] * z[i - 3];
+    bz += b[1] * z[i - 2];
+    bz += b[2] * z[i - 1];
+    bz += b[3] * z[i];
+    bz += b[6] * z[i + 1];
+    bz += b[9] * z[i + 2];
+    bz += b[12] * z[i + 3];
+    return ax + bz;
+}
+
 /* Where row i's terms sit in band storage at kd = 3, in the order
- * symv2_row adds them: the diagonal, column i above it (rows i-3..i-1),
- * row i right of it (columns i+1..i+3), as offsets from column i's start. */
-static const int symv2_band_at[7] = {3, 0, 1, 2, 6, 9, 12};
+ * symv_row adds them: column i above the diagonal (rows i-3..i-1), the
+ * diagonal, row i right of it (columns i+1..i+3), as offsets from column
+ * i's start. */
+static const int symv2_band_at[7] = {0, 1, 2, 3, 6, 9, 12};
 /* and the column each multiplies, relative to i */
-static const int symv2_col_of[7] = {0, -3, -2, -1, 1, 2, 3};
+static const int symv2_col_of[7] = {-3, -2, -1, 0, 1, 2, 3};
 
 void solve_fem_band_diagonals(int n, const double *A, const double *B, double *D)
 {
@@ -171,14 +271,13 @@ void solve_fem_band_diagonals(int n, const double *A, const double *B, double *D
         }
 }
 
-/* out = A x + B z, row by row: each row is its own sum, with its terms in
- * the order the earlier column sweep added them (diagonal, the column above
- * it, then the columns right of it), so the result is the same to the bit;
- * but no row waits for another, where the sweep added every column into
- * the rows above it through memory. At kd = 3 the inner rows are written
- * out, from the diagonals D when given: then each term is a contiguous
- * load and the rows go in simd lanes (each lane one row's sum, in the same
- * order). */
+/* out = A x + B z, row by row: each row is (A x)_i + (B z)_i with each
+ * product's terms in vbi_band_symv's order, so the result has the bits of
+ * two vbi_band_symv calls and their sum; but no row waits for another,
+ * where vbi_band_symv adds every column into the rows above it through
+ * memory. At kd = 3 the inner rows are written out, from the diagonals D
+ * when given: then each term is a contiguous load and the rows go in simd
+ * lanes (each lane one row's two sums, in the same order). */
 void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const double *B,
                           const double *z, const double *D, double *out)
 {
@@ -201,29 +300,26 @@ void solve_fem_band_symv2(int n, int kd, const double *A, const double *x, const
         double *restrict o = out;
 #pragma omp simd
         for (int i = 3; i < n - 3; i++) {
-            double acc = a0[i] * x[i] + b0[i] * z[i];
-            acc += a1[i] * x[i - 3] + b1[i] * z[i - 3];
-            acc += a2[i] * x[i - 2] + b2[i] * z[i - 2];
-            acc += a3[i] * x[i - 1] + b3[i] * z[i - 1];
-            acc += a4[i] * x[i + 1] + b4[i] * z[i + 1];
-            acc += a5[i] * x[i + 2] + b5[i] * z[i + 2];
-            acc += a6[i] * x[i + 3] + b6[i] * z[i + 3];
-            o[i] = acc;
+            double ax = 0, bz = 0;
+            ax += a0[i] * x[i - 3];
+            ax += a1[i] * x[i - 2];
+            ax += a2[i] * x[i - 1];
+            ax += a3[i] * x[i];
+            ax += a4[i] * x[i + 1];
+            ax += a5[i] * x[i + 2];
+            ax += a6[i] * x[i + 3];
+            bz += b0[i] * z[i - 3];
+            bz += b1[i] * z[i - 2];
+            bz += b2[i] * z[i - 1];
+            bz += b3[i] * z[i];
+            bz += b4[i] * z[i + 1];
+            bz += b5[i] * z[i + 2];
+            bz += b6[i] * z[i + 3];
+            o[i] = ax + bz;
         }
     } else {
-        for (int i = 3; i < n - 3; i++) {
-            const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
-            /* column i: a[0..3] = A(i-3..i, i); row i: a[6] = A(i, i+1),
-             * a[9] = A(i, i+2), a[12] = A(i, i+3) */
-            double acc = a[3] * x[i] + b[3] * z[i];
-            acc += a[0] * x[i - 3] + b[0] * z[i - 3];
-            acc += a[1] * x[i - 2] + b[1] * z[i - 2];
-            acc += a[2] * x[i - 1] + b[2] * z[i - 1];
-            acc += a[6] * x[i + 1] + b[6] * z[i + 1];
-            acc += a[9] * x[i + 2] + b[9] * z[i + 2];
-            acc += a[12] * x[i + 3] + b[12] * z[i + 3];
-            out[i] = acc;
-        }
+        for (int i = 3; i < n - 3; i++)
+            out[i] = symv3_inner(A, x, B, z, i);
     }
     for (int i = n - 3; i < n; i++)
         out[i] = symv2_row(n, kd, A, x, B, z, i);
@@ -243,6 +339,13 @@ static void fem_history(vbi_sim *s, const double *d, const double *v, const doub
         t1[i] = a0 * d[i] + a2 * v[i] + a[i] + al * cv;
         t2[i] = be * cv;
     }
+    if (s->plain) { /* as written when issue 17 began, for the tests to hold the rest to */
+        vbi_band_symv(s->nb, s->b->kd, s->b->M_band, t1, out);
+        vbi_band_symv(s->nb, s->b->kd, s->b->K_band, t2, s->w);
+        for (int i = 0; i < s->nb; i++)
+            out[i] += s->w[i];
+        return;
+    }
     solve_fem_band_symv2(s->nb, s->b->kd, s->b->M_band, t1, s->b->K_band, t2, s->hist_diag,
                          out);
 }
@@ -261,124 +364,67 @@ static void fem_contact_vector(const vbi_sim *s, contact *c)
         }
 }
 
-/* contact.col_element when no element's columns are kept; and when,
- * besides, z's bridge part is zero (the wheel is off the bridge) */
-#define FEM_NO_COLUMNS (-1)
-#define FEM_ZERO_Z (-2)
-
 static vbi_status fem_contacts_setup(vbi_sim *s, vbi_error *err)
 {
-    const size_t nb = (size_t)s->nb;
-    for (int i = 0; i < s->nc; i++) {
-        contact *c = &s->ct[i];
-        c->col_element = FEM_NO_COLUMNS;
-        if (c->dof < 0)
-            continue;
-        c->colmem = vbi_calloc(5 * nb, sizeof(double));
-        if (!c->colmem)
-            return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
-    }
+    (void)err;
+    for (int i = 0; i < s->nc; i++)
+        s->ct[i].z_zero = 1; /* calloc'd */
     return VBI_OK;
 }
 
-/* col = A0_bb^{-1} e_g */
-static void fem_unit_column(const vbi_sim *s, int g, double *col)
+/* z's bridge part set to the contact vector r_c's (its h at the element's
+ * free DOFs, zero elsewhere), to be solved in place; 0 when the wheel is
+ * off the bridge, z is then zero and stays so until it is back. */
+static int fem_column_rhs(const vbi_sim *s, contact *c)
 {
-    memset(col, 0, sizeof(double) * (size_t)s->nb);
-    col[g] = 1;
-    solve_fem_band_solve(s->nb, s->b->kd, s->A0band, g, col);
+    if (!c->m) {
+        if (!c->z_zero)
+            memset(c->z, 0, sizeof(double) * (size_t)s->nb);
+        c->z_zero = 1;
+        return 0;
+    }
+    memset(c->z, 0, sizeof(double) * (size_t)s->nb);
+    for (int p = 0; p < c->m; p++)
+        c->z[c->idx[p]] = c->h[p];
+    c->z_zero = 0;
+    return 1;
 }
 
-/* The wheel has entered another element: keep the columns of the DOFs the
- * two elements share (the node it has just crossed) and solve the others. */
-static void fem_remap_columns(const vbi_sim *s, contact *c)
-{
-    const size_t nb = (size_t)s->nb;
-    double *old[4];
-    int old_dof[4], slot_used[4] = {0, 0, 0, 0};
-    for (int j = 0; j < 4; j++) {
-        old[j] = c->col_element >= 0 ? c->col[j] : NULL;
-        old_dof[j] = c->col_dof[j];
-    }
-    for (int i = 0; i < 4; i++) {
-        const int g = c->loc.dofs[i];
-        c->col_dof[i] = g;
-        c->col[i] = NULL;
-        for (int j = 0; j < 4 && g >= 0; j++)
-            if (old[j] && old_dof[j] == g) {
-                c->col[i] = old[j];
-                slot_used[(old[j] - c->colmem) / (ptrdiff_t)nb] = 1;
-            }
-    }
-    for (int i = 0; i < 4; i++) {
-        if (c->col_dof[i] < 0 || c->col[i])
-            continue;
-        int q = 0;
-        while (slot_used[q])
-            q++;
-        slot_used[q] = 1;
-        c->col[i] = c->colmem + (size_t)q * nb;
-        fem_unit_column(s, c->col_dof[i], c->col[i]);
-    }
-    c->col_element = c->loc.element;
-}
-
-/* A wheel keeps its element's columns while it stays there when it takes at
- * least this many steps to cross the element; a faster one has its z solved
- * directly each step instead. */
-#define FEM_KEEP_STEPS 2.0
-
-/* z_c = sum_i N_i A0_bb^{-1} e_{g_i} over the element's free DOFs, from
- * columns kept while the wheel stays in the element: a wheel crosses an
- * element in many steps, so most steps solve no column at all. A wheel that
- * crosses an element in fewer than FEM_KEEP_STEPS steps (a fine mesh, a
- * coarse step) would solve two new columns nearly every step; its z is
- * solved directly, as before the columns were kept. A step thus solves at
- * most one vector per contact besides y, O(n) whatever the mesh; each
- * forward substitution starts at the right-hand side's first DOF. */
+/* z_c = A0_bb^{-1} r_c, each tyre contact's right-hand side solved whole
+ * (from DOF 0, as LAPACK's dpbtrs solved it when issue 17 began: a solve
+ * that superposes kept columns A0_bb^{-1} e_g, or starts at the first
+ * nonzero entry, rounds differently or needs a proof that it does not). */
 static void fem_contact_columns(vbi_sim *s)
 {
-    const size_t nb = (size_t)s->nb;
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];
-        c->col_direct = 0;
-        if (c->dof < 0)
-            continue;
-        double *z = c->z;
-        if (!c->m) { /* off the bridge: z's bridge part is zero, once set so */
-            if (c->col_element != FEM_ZERO_Z) {
-                memset(z, 0, sizeof(double) * nb);
-                c->col_element = FEM_ZERO_Z;
-            }
-            continue;
-        }
-        if (c->loc.le <= FEM_KEEP_STEPS * fabs(c->velocity) * s->dt) {
-            c->col_direct = 1;
-            if (c->col_element == FEM_ZERO_Z)
-                c->col_element = FEM_NO_COLUMNS;
-            memset(z, 0, sizeof(double) * nb);
-            int first = c->idx[0];
-            for (int p = 0; p < c->m; p++) {
-                z[c->idx[p]] = c->h[p];
-                first = c->idx[p] < first ? c->idx[p] : first;
-            }
-            solve_fem_band_solve(s->nb, s->b->kd, s->A0band, first, z);
-            continue;
-        }
-        if (c->col_element != c->loc.element)
-            fem_remap_columns(s, c);
-        /* a restrained DOF has no column: a zero one in its place (colmem's
-         * fifth) keeps this one pass over the vector */
-        const double *c0 = c->col[0] ? c->col[0] : c->colmem + 4 * nb,
-                     *c1 = c->col[1] ? c->col[1] : c->colmem + 4 * nb,
-                     *c2 = c->col[2] ? c->col[2] : c->colmem + 4 * nb,
-                     *c3 = c->col[3] ? c->col[3] : c->colmem + 4 * nb;
-        const double N0 = c->loc.N[0], N1 = c->loc.N[1], N2 = c->loc.N[2], N3 = c->loc.N[3];
-        double *restrict zr = z;
-#pragma omp simd
-        for (size_t r = 0; r < nb; r++)
-            zr[r] = N0 * c0[r] + N1 * c1[r] + N2 * c2[r] + N3 * c3[r];
+        if (c->dof >= 0 && fem_column_rhs(s, c))
+            fem_solve(s, c->z);
     }
+}
+
+/* The free solution's bridge part y <- A0_bb^{-1} y and every tyre
+ * contact's z (fem_solve and fem_contact_columns) in one pass of the
+ * substitutions, FEM_LANES right-hand sides side by side: each lane the
+ * same operations in the same order as its own solve, so the same bits,
+ * but the lanes' chains of divisions overlap instead of following each
+ * other. */
+static void fem_solve_with_columns(vbi_sim *s)
+{
+    double *rhs[FEM_LANES];
+    int r = 0;
+    rhs[r++] = s->y;
+    for (int i = 0; i < s->nc; i++) {
+        contact *c = &s->ct[i];
+        if (c->dof < 0 || !fem_column_rhs(s, c))
+            continue;
+        if (r == FEM_LANES) {
+            solve_fem_band_solve_many(s->nb, s->b->kd, s->A0band, r, rhs);
+            r = 0;
+        }
+        rhs[r++] = c->z;
+    }
+    solve_fem_band_solve_many(s->nb, s->b->kd, s->A0band, r, rhs);
 }
 
 static int fem_contact_capacity(const vbi_sim *s)
@@ -406,27 +452,53 @@ static void fem_prepare_responses(vbi_sim *s)
     (void)s;
 }
 
+/* The site's flexibility rows K^{-1} e_g of its element's DOFs (4 x n_dofs,
+ * zero for a restrained one), for the static response as it was formed
+ * when issue 17 began (fem_site_response). */
 static vbi_status fem_site_setup(vbi_sim *s, site *st, vbi_error *err)
 {
-    (void)s;
-    (void)st;
-    (void)err;
+    st->flex = vbi_calloc(4 * (size_t)s->nb, sizeof(double));
+    if (!st->flex)
+        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     return VBI_OK;
 }
 
 static void fem_site_row(vbi_sim *s, site *st, int r, int g)
 {
-    (void)s;
-    (void)st;
-    (void)r;
     (void)g;
+    memcpy(st->flex + (size_t)r * s->nb, s->rhs, sizeof(double) * (size_t)s->nb);
 }
 
+/* ks = K^{-1} F at the site element's DOFs for the on-bridge static wheel
+ * loads, through the flexibility rows: per row r the loads in order, each
+ * its Hermite-weighted row entries at its element's free DOFs (from 0, in
+ * DOF order) times its force, summed from 0. */
+static void fem_site_flex(const vbi_sim *s, const site *st, double ks[4])
+{
+    for (int r = 0; r < 4; r++) {
+        const double *fl = st->flex + (size_t)r * s->nb;
+        double us = 0;
+        for (int l = 0; l < s->n_on; l++) {
+            const load_dofs *L = &s->ldofs[l];
+            double f = 0;
+            for (int i = 0; i < L->n; i++)
+                f += L->N[i] * fl[L->dof[i]];
+            us += f * s->sloads[l].force;
+        }
+        ks[r] = us;
+    }
+}
+
+/* The static section is the section operator applied to K^{-1} F at the
+ * element's DOFs plus the own element's load terms (vbi_section_apply), as
+ * when issue 17 began: the influence rows of solve_site_loads (the operator
+ * applied to the flexibility rows once) round differently. */
 static void fem_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_section *sta,
                               double *acc)
 {
-    double d[4], dv[4], da[4];
-    solve_site_loads(s, st, (st->fields >> 4) & 15, sta, NULL);
+    double ks[4], d[4], dv[4], da[4];
+    fem_site_flex(s, st, ks);
+    vbi_section_apply(s->b, &st->op, ks, NULL, NULL, s->sloads, s->n_on, sta);
     solve_section_unasked(sta, st->fields >> 4);
     vbi_bridge_gather(s->b, st->element, s->x, d);
     vbi_bridge_gather(s->b, st->element, s->xd, dv);
@@ -503,7 +575,7 @@ static int fem_free_step(vbi_sim *s)
     for (int i = 0; i < 3; i++)
         fem_history_terms(s, i);
     int j = 0;
-    for (; j < 3; j++) { /* band_solve3's first columns */
+    for (; j < 3; j++) { /* band_solve3_lanes's first columns */
         fem_history_terms(s, j + 3);
         const double bj = symv2_row(n, 3, M, t1, K, t2, j);
         double dot = 0;
@@ -516,14 +588,7 @@ static int fem_free_step(vbi_sim *s)
         double bj;
         if (j < n - 3) {
             fem_history_terms(s, j + 3);
-            const double *a = M + 4 * (size_t)j, *b = K + 4 * (size_t)j;
-            bj = a[3] * t1[j] + b[3] * t2[j]; /* solve_fem_band_symv2's inner row */
-            bj += a[0] * t1[j - 3] + b[0] * t2[j - 3];
-            bj += a[1] * t1[j - 2] + b[1] * t2[j - 2];
-            bj += a[2] * t1[j - 1] + b[2] * t2[j - 1];
-            bj += a[6] * t1[j + 1] + b[6] * t2[j + 1];
-            bj += a[9] * t1[j + 2] + b[9] * t2[j + 2];
-            bj += a[12] * t1[j + 3] + b[12] * t2[j + 3];
+            bj = symv3_inner(M, t1, K, t2, j); /* solve_fem_band_symv2's inner row */
         } else {
             bj = symv2_row(n, 3, M, t1, K, t2, j);
         }
@@ -540,7 +605,7 @@ static int fem_free_step(vbi_sim *s)
     }
     double c1 = x[n - 1], c2 = x[n - 2], c3 = x[n - 3];
     int i = n - 1;
-    for (; i >= 3; i--) { /* band_solve3's back substitution */
+    for (; i >= 3; i--) { /* band_solve3_lanes's back substitution */
         const double *u = U + 4 * (size_t)i;
         const double xi = c1 / u[3];
         x[i] = xi;
@@ -602,4 +667,5 @@ const bridge_ops solve_bridge_fem = {
 const bridge_fast_ops solve_bridge_fem_fast = {
     fem_free_step,
     fem_site_responses,
+    fem_solve_with_columns,
 };

@@ -372,4 +372,5 @@ const bridge_ops solve_bridge_modal = {
 const bridge_fast_ops solve_bridge_modal_fast = {
     modal_free_step,
     modal_site_responses,
+    NULL,
 };

@@ -83,7 +83,6 @@ void solve_contacts_free(vbi_sim *s)
             vbi_free(s->ct[i].h);
             vbi_free(s->ct[i].dh);
             vbi_free(s->ct[i].z);
-            vbi_free(s->ct[i].colmem);
         }
     vbi_free(s->ct);
     vbi_free(s->act);
@@ -168,10 +167,10 @@ int solve_contacts_load(vbi_sim *s)
     return na;
 }
 
-void solve_contacts_columns(vbi_sim *s)
+void solve_contacts_columns(vbi_sim *s, int bridge_done)
 {
     const int nvv = s->nv > 0 ? s->nv : 1;
-    if (s->bridge_live)
+    if (s->bridge_live && !bridge_done)
         s->ops->contact_columns(s);
     for (int i = 0; i < s->nc; i++) {
         contact *c = &s->ct[i];

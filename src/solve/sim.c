@@ -51,6 +51,7 @@ void vbi_sim_destroy(vbi_sim *s)
         for (int i = 0; i < s->n_sites; i++) {
             vbi_free(s->sites[i].infl);
             vbi_free(s->sites[i].mrow);
+            vbi_free(s->sites[i].flex);
         }
     vbi_free(s->sites);
     vbi_free(s->on);
@@ -408,12 +409,15 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
     add_inertial_loads(s, t, bv);
 }
 
-/* y = A0^{-1} b0 (block-diagonal: bridge ops, the vehicles' inverse). */
-static void step_free_solution(vbi_sim *s, int vehicles_on)
+/* y = A0^{-1} b0 (block-diagonal: bridge ops, the vehicles' inverse);
+ * with_columns: the contacts' bridge columns in the same call. */
+static void step_free_solution(vbi_sim *s, int vehicles_on, int with_columns)
 {
     const int lo = solve_first_live(s);
     memcpy(s->y + lo, s->b0 + lo, sizeof(double) * (size_t)(s->n - lo));
-    if (s->bridge_live)
+    if (with_columns)
+        s->fast->solve_with_columns(s);
+    else if (s->bridge_live)
         s->ops->solve(s, s->y);
     if (s->nv == 0 || !vehicles_on)
         return;
@@ -498,9 +502,10 @@ static vbi_status step_once(vbi_sim *s, vbi_error *err)
     }
     step_rhs(s, t, vehicles_on);
     const int na = vehicles_on ? solve_contacts_load(s) : 0;
-    step_free_solution(s, vehicles_on);
+    const int together = vehicles_on && s->bridge_live && s->fast && s->fast->solve_with_columns;
+    step_free_solution(s, vehicles_on, together);
     if (vehicles_on)
-        solve_contacts_columns(s);
+        solve_contacts_columns(s, together);
     vbi_status st = solve_contacts_settle(s, na, t, err);
     if (st)
         return st;

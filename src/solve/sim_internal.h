@@ -34,6 +34,7 @@ typedef struct site {
     double *infl;
     int fields;     /* VBI_SECTION_* bits computed */
     int restricted; /* vbi_sim_site_restrict has been called */
+    double *flex;   /* fem: 4 x n_dofs, K^{-1} e_g for the element's DOFs g (0: restrained) */
     double *mrow;   /* modal: 5 x k rows, each mode's deflection (N), moment (Mk, Mm) and
                        shear (Vk, Vm) coefficients at this section: row . q */
     long step;      /* step of the cached response, -1 none */
@@ -67,13 +68,7 @@ typedef struct contact {
     double rho, drho; /* road elevation and slope */
     double beta;
     double *z;        /* A0^{-1} r_c, length n */
-    /* fem: the bridge parts A0_bb^{-1} e_g of the DOFs g of the element under
-     * the wheel (NULL for a restrained DOF), kept while the wheel stays in it */
-    int col_element;  /* element of the kept columns, < 0 none (bridge_fem.c) */
-    int col_dof[4];
-    double *col[4];   /* into colmem: 4 x nb, then a zero column */
-    double *colmem;
-    int col_direct;   /* this step's z solved directly (a wheel too fast to keep columns) */
+    int z_zero;       /* fem: z's bridge part is all zero (the wheel off the bridge) */
     int active;
     double force;     /* N, compression positive, 0 when airborne */
     double trial;     /* N, the force of the settled state, from the last active-set check */
@@ -131,6 +126,9 @@ typedef struct bridge_fast_ops {
      * sta[p], acc[p] (site_response of each). */
     void (*site_responses)(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
                            vbi_section *sta, double *acc);
+    /* A step with the vehicles on and the bridge live: solve (y's bridge
+     * part) and contact_columns in one call; NULL: the two in turn. */
+    void (*solve_with_columns)(vbi_sim *s);
 } bridge_fast_ops;
 
 extern const bridge_fast_ops solve_bridge_modal_fast;
@@ -138,8 +136,9 @@ extern const bridge_fast_ops solve_bridge_fem_fast;
 
 /* For the tests: when set before vbi_sim_create, that stepper takes the
  * plain path every step (the bridge integrated from step 0 even while at
- * rest, no fused kernels), against which the shortcuts are checked bitwise.
- * Not thread-safe; 0 in every program. */
+ * rest, no fused kernels), against which the shortcuts are checked bitwise;
+ * 2: the plain path with the fem bridge's banded solves by LAPACK's dpbtrs,
+ * as when issue 17 began. Not thread-safe; 0 in every program. */
 extern int solve_plain_steps;
 
 struct vbi_sim {
@@ -350,8 +349,9 @@ int solve_contacts_initial(vbi_sim *s);
 /* Moving forces and static loads into b0, the betas, the active list;
  * returns the number of active tyre contacts. */
 int solve_contacts_load(vbi_sim *s);
-/* A0^{-1} r_c for every tyre contact. */
-void solve_contacts_columns(vbi_sim *s);
+/* A0^{-1} r_c for every tyre contact; bridge_done: their bridge parts are
+ * solved already (bridge_fast_ops.solve_with_columns). */
+void solve_contacts_columns(vbi_sim *s, int bridge_done);
 /* x_{n+1} with the active set settled (compression only). */
 vbi_status solve_contacts_settle(vbi_sim *s, int na, double t, vbi_error *err);
 /* The contact forces of the new state (0 for an airborne wheel). */
