@@ -390,10 +390,13 @@ static int fem_column_rhs(const vbi_sim *s, contact *c)
     return 1;
 }
 
-/* z_c = A0_bb^{-1} r_c, each tyre contact's right-hand side solved whole
- * (from DOF 0, as LAPACK's dpbtrs solved it when issue 17 began: a solve
- * that superposes kept columns A0_bb^{-1} e_g, or starts at the first
- * nonzero entry, rounds differently or needs a proof that it does not). */
+/* z_c = A0_bb^{-1} r_c, each tyre contact's right-hand side solved whole,
+ * from DOF 0, as LAPACK's dpbtrs solved it when issue 17 began. Columns
+ * A0_bb^{-1} e_g kept while a wheel stays in an element and superposed with
+ * its shape functions round differently (up to 2e-9 of an acceleration).
+ * Starting at the first nonzero entry would not: the entries before it come
+ * out +0 either way ((+0 - dot of +0 or -0 terms) / U_jj > 0), but the
+ * lanes of fem_solve_with_columns share one pass from DOF 0 anyway. */
 static void fem_contact_columns(vbi_sim *s)
 {
     for (int i = 0; i < s->nc; i++) {
