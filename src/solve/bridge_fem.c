@@ -227,29 +227,28 @@ static inline double symv2_row(int n, int kd, const double *A, const double *x, 
     return symv_row(n, kd, A, x, i) + symv_row(n, kd, B, z, i);
 }
 
-/* symv2_row at kd = 3 for an inner row (3 <= i < n - 3), written out. In
- * column i's storage a[0..3] = A(i-3..i, i); row i's entries right of the
- * diagonal are a[6] = A(i, i+1), a[9] = A(i, i+2), a[12] = A(i, i+3). */
-FEM_INLINE double symv3_inner(const double *A, const double *x, const double *B,
-                                 const double *z, int i)
+/* symv_row at kd = 3 for an inner row (3 <= i < n - 3), written out, a
+ * pointing at column i's storage: a[0..3] = A(i-3..i, i); row i's entries
+ * right of the diagonal are a[6] = A(i, i+1), a[9] = A(i, i+2), a[12] =
+ * A(i, i+3). */
+FEM_INLINE double symv3_row(const double *a, const double *x, int i)
 {
-    const double *a = A + 4 * (size_t)i, *b = B + 4 * (size_t)i;
-    double ax = 0, bz = 0;
-    ax += a[0] * x[i - 3];
-    ax += a[1] * x[i - 2];
-    ax += a[2] * x[i - 1];
-    ax += a[3] * x[i];
-    ax += a[6] * x[i + 1];
-    ax += a[9] * x[i + 2];
-    ax += a[12] * x[i + 3];
-    bz += b[0] * z[i - 3];
-    bz += b[1] * z[i - 2];
-    bz += b[2] * z[i - 1];
-    bz += b[3] * z[i];
-    bz += b[6] * z[i + 1];
-    bz += b[9] * z[i + 2];
-    bz += b[12] * z[i + 3];
-    return ax + bz;
+    double acc = 0;
+    acc += a[0] * x[i - 3];
+    acc += a[1] * x[i - 2];
+    acc += a[2] * x[i - 1];
+    acc += a[3] * x[i];
+    acc += a[6] * x[i + 1];
+    acc += a[9] * x[i + 2];
+    acc += a[12] * x[i + 3];
+    return acc;
+}
+
+/* symv2_row at kd = 3 for an inner row. */
+FEM_INLINE double symv3_inner(const double *A, const double *x, const double *B,
+                              const double *z, int i)
+{
+    return symv3_row(A + 4 * (size_t)i, x, i) + symv3_row(B + 4 * (size_t)i, z, i);
 }
 
 /* Where row i's terms sit in band storage at kd = 3, in the order
