@@ -8,8 +8,17 @@
 #include <string.h>
 #include <time.h>
 
+#include <math.h>
+#ifdef _GNU_SOURCE
+#include <sched.h>
+#endif
+
 #include "vbi/config.h"
 #include "vbi/solve.h"
+
+/* bench_probe (below) pins threads with sched_setaffinity and the CPU_*
+ * macros, which glibc declares only under _GNU_SOURCE: a program that uses
+ * it defines _GNU_SOURCE before its first #include. */
 
 /* vbi parallelises over cases; BLAS runs single-threaded as in the CLI
  * (vbi_blas_single_thread, vbi/solve.h). */
@@ -91,6 +100,98 @@ static inline void bench_case(vbi_doc *d, vbi_case *c)
         fprintf(stderr, "bench: %s\n", e.msg);
         exit(1);
     }
+}
+
+/* The speed level of a vCPU.
+ *
+ * This virtual machine's two vCPUs each run at one of two speed levels,
+ * independently, switching every few seconds whatever the guest does
+ * (bench/results/speed_levels.txt): one modal run of the seed case took
+ * 3.7-4.5 ms of thread CPU at the fast level and 6-8 ms at the slow one
+ * (0.55x), in the same process on the same vCPU. A latency-bound
+ * arithmetic loop does not see the levels (an integer multiply-add chain
+ * took 1.26-1.41 ns per link at both, correlation 0.22 with the run's
+ * time), loads and stores do (libm's sin and exp 16 against 26 ns, a pass
+ * over 64 kB 1.08 against 1.41 ns per element), so the probe is a piece of
+ * vbi's own work: one modal run of the seed case at dt = 2 ms (4 500 steps,
+ * about 2 ms at the fast level), its thread CPU time, the lesser of two
+ * back-to-back runs (the first warms the caches the timed code left).
+ *
+ * bench_probe(cpu) pins the calling thread to cpu for the probe and then
+ * gives it back the affinity it had (a child forked afterwards inherits
+ * that); it returns the probe's seconds, NAN if cpu cannot be used. The
+ * first call builds the probe's case and model (a few ms, not timed). */
+#ifdef _GNU_SOURCE
+typedef struct bench_probe_state {
+    int ready;
+    vbi_case c;
+    vbi_model *m;
+} bench_probe_state;
+
+static bench_probe_state bench_probe_s;
+
+static inline double bench_probe_once(void)
+{
+    vbi_results r;
+    vbi_error e;
+    const double t0 = bench_thread_cpu();
+    if (vbi_run(&bench_probe_s.c, bench_probe_s.m, NULL, &r, &e)) {
+        fprintf(stderr, "bench: probe: %s\n", e.msg);
+        exit(1);
+    }
+    const double t = bench_thread_cpu() - t0;
+    vbi_results_free(&r);
+    return t;
+}
+
+static inline double bench_probe(int cpu)
+{
+    if (!bench_probe_s.ready) {
+        const char *const sets[] = {"output.histories=false", "analysis.dt=0.002", NULL};
+        vbi_doc *d = bench_doc(sets);
+        vbi_error e;
+        bench_case(d, &bench_probe_s.c);
+        vbi_doc_destroy(d);
+        if (vbi_model_for_case(&bench_probe_s.c, 0, &bench_probe_s.m, &e)) {
+            fprintf(stderr, "bench: probe: %s\n", e.msg);
+            exit(1);
+        }
+        bench_probe_s.ready = 1;
+    }
+    cpu_set_t old, one;
+    if (sched_getaffinity(0, sizeof old, &old) != 0)
+        return NAN;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    if (sched_setaffinity(0, sizeof one, &one) != 0)
+        return NAN;
+    const double a = bench_probe_once(), b = bench_probe_once();
+    sched_setaffinity(0, sizeof old, &old);
+    return a < b ? a : b;
+}
+#endif
+
+/* A probe time t is at the fast level of a session whose least probe time
+ * is t_ref when t <= BENCH_FAST_FACTOR t_ref. The two levels are 1.8x
+ * apart (0.55x), and within a level the probes spread over 1.0-1.3 t_ref
+ * when other processes share the vCPU (bench/results/speed_levels.txt), so
+ * the bound is the geometric middle of the levels, sqrt(1.8) = 1.35. "Fast"
+ * is relative to the session: one that never leaves the slow level has all
+ * its probes within it, and then every run counts (at one level on both
+ * vCPUs, which is what a fair ratio needs); bench_probe's t_ref, printed
+ * beside the figures, tells which level that was (about 1.9 ms fast, 3.4 ms
+ * slow on this machine). */
+#define BENCH_FAST_FACTOR 1.35
+
+/* 1 if every one of the n probe times p[] is at the fast level of t_ref,
+ * else 0 (a NAN probe is not). The criterion sees only probes, never the
+ * time of the run they bracket: decide it before looking at the runs. */
+static inline int bench_speed_level(const double *p, int n, double t_ref)
+{
+    for (int i = 0; i < n; i++)
+        if (!(p[i] <= BENCH_FAST_FACTOR * t_ref))
+            return 0;
+    return 1;
 }
 
 #endif

@@ -5,14 +5,17 @@
  *           with output.histories=false, CPU time (user + system);
  *   goal 5: the 121-speed scan (20:140:1 km/h) on 2 threads against 1, wall
  *           time from fork to exit (the BLAS pool of a fresh process shows
- *           here, not in a process that already ran for a while);
+ *           here, not in a process that already ran for a while), each run
+ *           bracketed by bench_probe on both vCPUs (see scan_pairs);
  *   goal 6: `vbi run` of the seed case against the process floor
  *           `vbi --version`, CPU time, the same binary (wall time beside).
  * Ratios of CPU times are the median over the pairs of A's over B's (one
- * lucky fast run of either does not decide them); the speed-up is the ratio
- * of the minima (what two cores can do). The 1-minute load average is
- * printed with each: the machine is shared. */
+ * lucky fast run of either does not decide them); the speed-up is a ratio
+ * of minima (what two cores can do). The 1-minute load average is printed
+ * with each: the machine is shared. */
+#define _GNU_SOURCE
 #include <fcntl.h>
+#include <math.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,18 +34,8 @@ static double children_cpu(void)
            (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
-/* Run args (NULL-terminated; stdout and stderr to /dev/null): its wall time
- * from fork to exit and its CPU time (user + system, every thread); exits
- * if it fails. */
-static cost spawn(const char *const args[])
+static pid_t start(char *const argv[])
 {
-    char *argv[16];
-    int n = 0;
-    for (; args[n] && n < 15; n++)
-        argv[n] = strdup(args[n]);
-    argv[n] = NULL;
-    const double cpu0 = children_cpu();
-    const double t0 = bench_now();
     const pid_t pid = fork();
     if (pid < 0) {
         perror("bench: fork");
@@ -57,18 +50,50 @@ static cost spawn(const char *const args[])
         execv(argv[0], argv);
         _exit(127);
     }
+    return pid;
+}
+
+static void finish(pid_t pid, char *const argv[])
+{
     int status;
     if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         fprintf(stderr, "bench: %s %s failed\n", argv[0], argv[1]);
         exit(1);
     }
+}
+
+/* Run args and, if other is not NULL, other at the same time (each
+ * NULL-terminated; stdout and stderr to /dev/null): the wall time from the
+ * first fork to the last exit and the CPU time (user + system, every
+ * thread of both); exits if one fails. */
+static cost spawn2(const char *const args[], const char *const other[])
+{
+    char *argv[2][16];
+    int n[2] = {0, 0};
+    const char *const *cmd[2] = {args, other};
+    for (int k = 0; k < 2 && cmd[k]; k++) {
+        for (; cmd[k][n[k]] && n[k] < 15; n[k]++)
+            argv[k][n[k]] = strdup(cmd[k][n[k]]);
+        argv[k][n[k]] = NULL;
+    }
+    const double cpu0 = children_cpu();
+    const double t0 = bench_now();
+    const pid_t a = start(argv[0]);
+    const pid_t b = other ? start(argv[1]) : -1;
+    finish(a, argv[0]);
+    if (other)
+        finish(b, argv[1]);
     cost c;
     c.wall = bench_now() - t0;
     c.cpu = children_cpu() - cpu0;
-    for (int i = 0; i < n; i++)
-        free(argv[i]);
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < n[k]; i++)
+            free(argv[k][i]);
     return c;
 }
+
+/* Run args alone (see spawn2). */
+static cost spawn(const char *const args[]) { return spawn2(args, NULL); }
 
 /* Minimum and median of A and B over n interleaved pairs, and the median
  * of the pairs' CPU-time ratios. */
@@ -124,11 +149,218 @@ static void show(const char *what, const summary *s)
            1e3 * s->wall_min, 1e3 * s->wall_med, 1e3 * s->cpu_min, 1e3 * s->cpu_med);
 }
 
-int main(void)
+/* CPU time (s) all processes spent so far, from /proc/stat's first line
+ * (user, nice, system, irq, softirq; ticks of sysconf(_SC_CLK_TCK)); NAN if
+ * unreadable. */
+static double machine_busy(void)
+{
+    unsigned long long v[8] = {0};
+    FILE *f = fopen("/proc/stat", "r");
+    if (!f)
+        return NAN;
+    const int n = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2],
+                         &v[3], &v[4], &v[5], &v[6], &v[7]);
+    fclose(f);
+    if (n != 8)
+        return NAN;
+    return (double)(v[0] + v[1] + v[2] + v[5] + v[6]) / (double)sysconf(_SC_CLK_TCK);
+}
+
+/* The kinds of timed scan: the goal's two, and a control that shares
+ * nothing of ours between its halves. */
+enum { K_ONE, K_TWO, K_SPLIT, K_N };
+static const char *const kind_name[K_N] = {"1", "2", "split"};
+
+/* One timed scan and its calibration: bench_probe on cpu 0 and 1 just
+ * before and just after (s), and the CPU time other processes took while
+ * it ran (s): the machine's busy time less the scan's own. */
+typedef struct scan_run {
+    int kind;
+    cost c;
+    double probe[4]; /* cpu0, cpu1 before; cpu0, cpu1 after */
+    double foreign;
+} scan_run;
+
+/* At most this share of one CPU taken by other processes during a run
+ * (foreign / wall) for the run to count as on two idle vCPUs: /proc/stat
+ * counts in 10 ms ticks, sampled per CPU, so a scan of 0.3-1 s reads up to
+ * about 20 ms of others' time that is not there; 0.1 of 0.3 s is 30 ms. */
+#define FOREIGN_MAX 0.1
+
+static int idle_meanwhile(const scan_run *r) { return r->foreign <= FOREIGN_MAX * r->c.wall; }
+
+/* Both vCPUs at the session's fast level before and after (bench.h), and
+ * no other process taking more than FOREIGN_MAX of a CPU meanwhile: a
+ * decision on the calibration alone, never on the scan's own time. */
+static int run_counts(const scan_run *r, double t_ref)
+{
+    return bench_speed_level(r->probe, 4, t_ref) && idle_meanwhile(r);
+}
+
+/* All four probes at one level, fast or slow. */
+static int one_level(const double *p, double t_ref)
+{
+    int fast = 0;
+    for (int i = 0; i < 4; i++)
+        fast += bench_speed_level(&p[i], 1, t_ref);
+    return fast == 0 || fast == 4;
+}
+
+/* s0 + s1: each vCPU's speed relative to the fast level, from the mean of
+ * its probes before and after. */
+static double speed_sum(const scan_run *r, double t_ref)
+{
+    return 2 * t_ref / (r->probe[0] + r->probe[2]) + 2 * t_ref / (r->probe[1] + r->probe[3]);
+}
+
+static void probe_both(double *p)
+{
+    p[0] = bench_probe(0);
+    p[1] = bench_probe(1);
+}
+
+/* Goal 5. This virtual machine's two vCPUs each run at one of two speed
+ * levels (0.55x apart), independently, switching every few seconds (bench.h,
+ * bench/results/speed_levels.txt): a 2-thread scan on one fast and one slow
+ * vCPU takes W/(1 + 0.55), and the raw ratio of minima over a few minutes
+ * measures the host as much as our code. So each scan is bracketed by the
+ * probe on both vCPUs, and rounds of three runs are timed: the 1-thread
+ * scan, the 2-thread scan, and a control, "split": the same 121 speeds as
+ * two 1-thread processes at once (20:140:2 and 21:139:2 km/h), which share
+ * no memory, no OpenMP and no scheduling of ours, so their time is what
+ * this machine gives two independent halves of the work (both set-ups and
+ * process starts included). Printed:
+ *   raw:       min over every 1-thread run / min over every 2-thread run;
+ *   gated:     the same over the runs with both vCPUs at the session's fast
+ *              level before and after and the machine otherwise idle
+ *              (run_counts; decided from the calibration alone, the scan
+ *              times are not looked at), so that both threads ran at the
+ *              speed the 1-thread run had; and beside it the control's
+ *              gated min: T1 / T_split is the machine's ceiling for two
+ *              halves, T_split / T2 what our threading keeps of it;
+ *   corrected: for every 2-thread run on an otherwise idle machine,
+ *              2 W / (T2 (s0 + s1)), where s_i = t_ref / (vCPU i's mean
+ *              probe) is the vCPU's speed relative to the fast level and W
+ *              the 1-thread work at that level, the least T1 (s0 + s1) / 2
+ *              over the 1-thread runs with all four probes at one level;
+ *              2 W / (s0 + s1) is what two perfectly parallel threads
+ *              would take, so this is the speed-up with the host's levels
+ *              taken out (its median and best over the runs).
+ * The figure: line is the gated one: it is a plain measurement (a ratio of
+ * two measured times, no model), of runs where the host gave both threads
+ * the 1-thread run's speed, which is what "two threads >= 1.9x" asks of our
+ * code; the raw one is printed beside it. Rounds: at least 15, then until 5
+ * runs of each kind count (by the running least probe), at most 40. Each
+ * run's numbers are printed (VBI_BENCH_RUNS=0 leaves them out). */
+static void scan_pairs(const char *cli)
+{
+    enum { MIN_ROUNDS = 15, MAX_ROUNDS = 40, WANT = 5 };
+    const char *s1[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "1", NULL};
+    const char *s2[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "2", NULL};
+    const char *ha[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:2", "--threads", "1", NULL};
+    const char *hb[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "21:139:2", "--threads", "1", NULL};
+    const int verbose = !getenv("VBI_BENCH_RUNS") || atoi(getenv("VBI_BENCH_RUNS")) > 0;
+    scan_run runs[K_N * MAX_ROUNDS];
+    int n = 0, rounds = 0;
+    double t_ref = INFINITY;
+    printf("\n121-speed scan of the seed case, whole process (load %.2f)\n", bench_load());
+    spawn(s1); /* warm the page cache */
+    spawn(s2);
+    double p[4];
+    probe_both(p);
+    while (rounds < MAX_ROUNDS) {
+        rounds++;
+        for (int k = 0; k < K_N; k++) {
+            scan_run *r = &runs[n++];
+            r->kind = k;
+            r->probe[0] = p[0];
+            r->probe[1] = p[1];
+            const double busy0 = machine_busy();
+            r->c = k == K_ONE ? spawn(s1) : k == K_TWO ? spawn(s2) : spawn2(ha, hb);
+            r->foreign = machine_busy() - busy0 - r->c.cpu;
+            probe_both(p); /* after this run, before the next */
+            r->probe[2] = p[0];
+            r->probe[3] = p[1];
+            for (int i = 0; i < 4; i++)
+                t_ref = fmin(t_ref, r->probe[i]);
+        }
+        int counted[K_N] = {0, 0, 0};
+        for (int i = 0; i < n; i++)
+            counted[runs[i].kind] += run_counts(&runs[i], t_ref);
+        if (rounds >= MIN_ROUNDS && counted[K_ONE] >= WANT && counted[K_TWO] >= WANT)
+            break;
+    }
+    /* everything below uses the final t_ref */
+    double all[K_N], gated[K_N], gated_cpu[K_N], w = INFINITY;
+    int m[K_N];
+    for (int k = 0; k < K_N; k++) {
+        all[k] = gated[k] = gated_cpu[k] = INFINITY;
+        m[k] = 0;
+    }
+    for (int i = 0; i < n; i++) {
+        const scan_run *r = &runs[i];
+        all[r->kind] = fmin(all[r->kind], r->c.wall);
+        if (run_counts(r, t_ref)) {
+            gated[r->kind] = fmin(gated[r->kind], r->c.wall);
+            gated_cpu[r->kind] = fmin(gated_cpu[r->kind], r->c.cpu);
+            m[r->kind]++;
+        }
+        if (r->kind == K_ONE && idle_meanwhile(r) && one_level(r->probe, t_ref))
+            w = fmin(w, r->c.wall * 0.5 * speed_sum(r, t_ref));
+    }
+    double corr[MAX_ROUNDS];
+    int nc = 0;
+    if (verbose)
+        printf("  every run: threads, wall and CPU ms, probes (cpu0 cpu1 before, after) / t_ref, "
+               "others' CPU ms, counts\n");
+    for (int i = 0; i < n; i++) {
+        const scan_run *r = &runs[i];
+        if (r->kind == K_TWO && isfinite(w) && idle_meanwhile(r))
+            corr[nc++] = 2 * w / (r->c.wall * speed_sum(r, t_ref));
+        if (verbose)
+            printf("    %-5s %8.1f %8.1f   %.2f %.2f  %.2f %.2f  %6.0f  %s\n", kind_name[r->kind],
+                   1e3 * r->c.wall, 1e3 * r->c.cpu, r->probe[0] / t_ref, r->probe[1] / t_ref,
+                   r->probe[2] / t_ref, r->probe[3] / t_ref, 1e3 * r->foreign,
+                   run_counts(r, t_ref) ? "yes" : "no");
+    }
+    double best = nc ? corr[0] : NAN;
+    for (int i = 1; i < nc; i++)
+        best = fmax(best, corr[i]);
+    const double med = nc ? bench_median(corr, nc) : NAN;
+    printf("  %d rounds; least probe t_ref %.3f ms (bench.h: about 1.9 ms at this machine's fast "
+           "level)\n",
+           rounds, 1e3 * t_ref);
+    printf("  raw:       --threads 1 min %7.1f ms, --threads 2 min %7.1f ms: ratio of the minima "
+           "%.3f\n",
+           1e3 * all[K_ONE], 1e3 * all[K_TWO], all[K_ONE] / all[K_TWO]);
+    printf("  gated:     %d, %d and %d runs (1, 2 threads, split) with both vCPUs at the fast level "
+           "and the machine idle:\n"
+           "             min %.1f, %.1f and %.1f ms; speed-up %.3f; ceiling T1 / T_split %.3f, "
+           "T_split / T2 %.3f;\n"
+           "             least CPU time %.1f, %.1f and %.1f ms\n",
+           m[K_ONE], m[K_TWO], m[K_SPLIT], 1e3 * gated[K_ONE], 1e3 * gated[K_TWO],
+           1e3 * gated[K_SPLIT], gated[K_ONE] / gated[K_TWO], gated[K_ONE] / gated[K_SPLIT],
+           gated[K_SPLIT] / gated[K_TWO], 1e3 * gated_cpu[K_ONE], 1e3 * gated_cpu[K_TWO],
+           1e3 * gated_cpu[K_SPLIT]);
+    printf("  corrected: W = %.1f ms; 2 W / (T2 (s0 + s1)) median %.3f, best %.3f over %d "
+           "2-thread runs\n",
+           1e3 * w, med, best, nc);
+    printf("  load average after: %.2f\n", bench_load());
+    /* the gated ratio: see above for why this one */
+    bench_figure("scan121_two_thread_speedup",
+                 m[K_ONE] > 0 && m[K_TWO] > 0 ? gated[K_ONE] / gated[K_TWO] : NAN, "x", ">=", 1.9);
+}
+
+/* bench_process [scan]: every figure, or goal 5's alone. */
+int main(int argc, char **argv)
 {
     const char *env = getenv("VBI_CLI");
     const char *cli = env ? env : "build/vbi";
     summary a, b;
+    if (argc > 1 && strcmp(argv[1], "scan") == 0) {
+        scan_pairs(cli);
+        return 0;
+    }
 
     printf("vbi run configs/seed.json: histories only when written (load %.2f)\n", bench_load());
     const char *run[] = {cli, "run", "configs/seed.json", NULL};
@@ -154,19 +386,6 @@ int main(void)
            a.cpu_ratio_med, a.cpu_min / b.cpu_min, a.wall_min / b.wall_min);
     bench_figure("run_seed_vs_process_floor", a.cpu_ratio_med, "x", "<=", 2.5);
 
-    printf("\n121-speed scan of the seed case, whole process (load %.2f)\n", bench_load());
-    const char *s1[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "1", NULL};
-    const char *s2[] = {cli, "scan", "configs/seed.json", "--speeds-kmh", "20:140:1", "--threads", "2", NULL};
-    /* 15 pairs: the two vCPUs' speed drifts with the host's other work
-     * (the same 2-thread scan has taken 0.29-0.41 s in one minute), so the
-     * minimum needs enough draws to find the quiet moments; the median of
-     * the pairs' ratios is printed beside it. */
-    pair(s1, s2, 15, &a, &b);
-    show("--threads 1", &a);
-    show("--threads 2", &b);
-    printf("  speed-up: ratio of the minima %.3f, median of the pairs' wall-time ratios %.3f\n",
-           a.wall_min / b.wall_min, a.wall_ratio_med);
-    printf("  load average after: %.2f (the speed-up needs two idle cores)\n", bench_load());
-    bench_figure("scan121_two_thread_speedup", a.wall_min / b.wall_min, "x", ">=", 1.9);
+    scan_pairs(cli);
     return 0;
 }
