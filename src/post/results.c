@@ -70,6 +70,8 @@ typedef struct walker {
     /* lookup */
     const char *target;      /* a name, or a pattern ("N" matches an index) */
     int found;
+    int skip;                /* > 0: inside a node (open at depth skip - 1)
+                                whose path cannot begin target: no paths built */
     double value;
     const char *unit;
     /* listing */
@@ -91,10 +93,14 @@ static size_t push(walker *w, const char *key)
         w->index[w->depth - 1]++;
         key = comp;
     }
+    if (w->skip || w->found)
+        return at; /* a lookup with nothing left to compare */
     if (key)
         snprintf(w->path + at, PATH_SIZE - at, "%s%s", at ? "." : "", key);
     return at;
 }
+
+static int may_hold(const struct walker *w, const char *path);
 
 static void w_open(void *user, const char *key, int is_array, int hidden)
 {
@@ -106,6 +112,8 @@ static void w_open(void *user, const char *key, int is_array, int hidden)
         w->is_array[w->depth] = is_array;
         w->index[w->depth] = 0;
     }
+    if (w->depth > 0 && !w->skip && !w->found && !may_hold(w, w->path))
+        w->skip = w->depth + 1; /* none of this node's names is the target */
     w->depth++;
 }
 
@@ -113,13 +121,15 @@ static void w_close(void *user)
 {
     walker *w = user;
     w->depth--;
+    if (w->skip && w->depth < w->skip)
+        w->skip = 0; /* out of the skipped node */
     if (w->depth >= 0 && w->depth < PATH_DEPTH)
         w->path[w->len[w->depth]] = '\0';
 }
 
 /* Whether name matches pattern component by component, a pattern's "N"
  * standing for an index (decimal digits, no leading zero). */
-static int matches(const char *name, const char *pattern)
+static int matches_to(const char *name, const char *pattern, int prefix)
 {
     int start = 1; /* at the start of a component */
     while (*name && *pattern) {
@@ -140,7 +150,21 @@ static int matches(const char *name, const char *pattern)
         if (*name++ != *pattern++)
             return 0;
     }
-    return !*name && !*pattern;
+    return prefix ? !*pattern && *name == '.' : !*name && !*pattern;
+}
+
+static int matches(const char *name, const char *pattern) { return matches_to(name, pattern, 0); }
+
+/* Whether a lookup's target can lie under path (a node's name, a pattern
+ * with as_pattern): path and a '.' begin it. A listing needs every node. */
+static int may_hold(const walker *w, const char *path)
+{
+    if (w->list)
+        return 1;
+    if (w->as_pattern)
+        return matches_to(w->target, path, 1);
+    const size_t n = strlen(path);
+    return !strncmp(w->target, path, n) && w->target[n] == '.';
 }
 
 static void leaf(walker *w, const char *path, double v, const char *unit)
@@ -163,9 +187,11 @@ static void w_numbers(void *user, const char *key, const double *v, int n, const
     (void)is_integer;
     walker *w = user;
     const size_t at = push(w, key);
-    if (!is_array) {
+    if (w->skip || w->found) {
+        /* nothing here can be the target */
+    } else if (!is_array) {
         leaf(w, w->path, v[0], unit);
-    } else {
+    } else if (may_hold(w, w->path)) {
         char p[PATH_SIZE + 16];
         for (int i = 0; i < n; i++) {
             if (w->as_pattern)
