@@ -186,7 +186,7 @@ $(BUILD)/tests/%: tests/%.c tests/harness.h tests/shell.h $(LIB) $(FLAGS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -Itests -o $@ $< $(LIB) $(LDLIBS_ALL)
 
-$(BUILD)/bench/%: bench/%.c $(LIB) $(FLAGS)
+$(BUILD)/bench/%: bench/%.c bench/bench.h $(LIB) $(FLAGS)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -o $@ $< $(LIB) $(LDLIBS_ALL)
 

@@ -114,7 +114,7 @@ static inline void bench_case(vbi_doc *d, vbi_case *c)
  * time), loads and stores do (libm's sin and exp 16 against 26 ns, a pass
  * over 64 kB 1.08 against 1.41 ns per element), so the probe is a piece of
  * vbi's own work: one modal run of the seed case at dt = 2 ms (4 500 steps,
- * about 2 ms at the fast level), its thread CPU time, the lesser of two
+ * 2.2-2.3 ms at the fast level), its thread CPU time, the lesser of two
  * back-to-back runs (the first warms the caches the timed code left).
  *
  * bench_probe(cpu) pins the calling thread to cpu for the probe and then
@@ -169,6 +169,16 @@ static inline double bench_probe(int cpu)
     sched_setaffinity(0, sizeof old, &old);
     return a < b ? a : b;
 }
+
+/* Pin the calling thread to cpu for good (a child forked afterwards
+ * inherits it): 0 on success. */
+static inline int bench_pin(int cpu)
+{
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    return sched_setaffinity(0, sizeof one, &one);
+}
 #endif
 
 /* A probe time t is at the fast level of a session whose least probe time
@@ -179,7 +189,7 @@ static inline double bench_probe(int cpu)
  * is relative to the session: one that never leaves the slow level has all
  * its probes within it, and then every run counts (at one level on both
  * vCPUs, which is what a fair ratio needs); bench_probe's t_ref, printed
- * beside the figures, tells which level that was (about 1.9 ms fast, 3.4 ms
+ * beside the figures, tells which level that was (2.2-2.3 ms fast, about 4 ms
  * slow on this machine). */
 #define BENCH_FAST_FACTOR 1.35
 
@@ -192,6 +202,28 @@ static inline int bench_speed_level(const double *p, int n, double t_ref)
         if (!(p[i] <= BENCH_FAST_FACTOR * t_ref))
             return 0;
     return 1;
+}
+
+/* The least of v[i] over the n repetitions whose probes before[i] and
+ * after[i] (on the vCPU the repetition ran on) are both at the fast level
+ * of t_ref, the least probe of the session; *counted says how many
+ * repetitions that was (INFINITY if none). For a minimum this is the plain
+ * minimum as long as one repetition was at the fast level (the slow level
+ * is 1.8x slower); what it adds is the count, printed beside the figure
+ * with t_ref: they say whether the figure is the fast level's at all. */
+static inline double bench_fast_min(const double *v, const double *before, const double *after,
+                                    int n, double t_ref, int *counted)
+{
+    double m = INFINITY;
+    *counted = 0;
+    for (int i = 0; i < n; i++) {
+        const double p[2] = {before[i], after[i]};
+        if (bench_speed_level(p, 2, t_ref)) {
+            m = fmin(m, v[i]);
+            (*counted)++;
+        }
+    }
+    return m;
 }
 
 #endif

@@ -327,7 +327,7 @@ static void scan_pairs(const char *cli)
     for (int i = 1; i < nc; i++)
         best = fmax(best, corr[i]);
     const double med = nc ? bench_median(corr, nc) : NAN;
-    printf("  %d rounds; least probe t_ref %.3f ms (bench.h: about 1.9 ms at this machine's fast "
+    printf("  %d rounds; least probe t_ref %.3f ms (bench.h: 2.2-2.3 ms at this machine's fast "
            "level)\n",
            rounds, 1e3 * t_ref);
     printf("  raw:       --threads 1 min %7.1f ms, --threads 2 min %7.1f ms: ratio of the minima "

@@ -7,7 +7,11 @@
  * command: FFTW's planner, page faults on first touch, lazy binding of
  * library calls. Figures: thread CPU time (what a shared machine's load
  * does not inflate), minimum over the processes, with the wall time and a
- * breakdown by phase. */
+ * breakdown by phase. The processes run pinned to cpu 0 and 1 in turn,
+ * each repetition between two bench_probe calls on its vCPU (bench.h): how
+ * many had both probes at the session's fast level, and their least
+ * set-up, are printed beside the figure. */
+#define _GNU_SOURCE
 #include <unistd.h>
 
 #include "bench.h"
@@ -123,8 +127,13 @@ int main(int argc, char **argv)
         return child_run();
     enum { REPS = 25 };
     double cpu[REPS], wall[REPS], pc[PH_N][REPS], pw[PH_N][REPS], rw[REPS], rs[REPS];
+    double before[REPS], after[REPS];
     const double load = bench_load();
     for (int r = 0; r < REPS; r++) {
+        int vcpu = r % 2;
+        if (bench_pin(vcpu) != 0 && bench_pin(vcpu = 0) != 0)
+            exit(1);
+        before[r] = bench_probe(vcpu);
         run_child(argv[0], "--child", 1, &cpu[r], &wall[r]);
         run_child(argv[0], "--child-run", 1, &rw[r], &rs[r]);
         double c4[PH_N], w4[PH_N];
@@ -133,7 +142,13 @@ int main(int argc, char **argv)
             pc[p][r] = c4[p];
             pw[p][r] = w4[p];
         }
+        after[r] = bench_probe(vcpu);
     }
+    double t_ref = INFINITY;
+    for (int r = 0; r < REPS; r++)
+        t_ref = fmin(t_ref, fmin(before[r], after[r]));
+    int fast;
+    const double cpu_fast = bench_fast_min(cpu, before, after, REPS, t_ref, &fast);
     printf("Set-up of the seed case (80 DOFs, 10 modes, 100 m run-up), each in a fresh process, "
            "%d processes (load %.2f)\n",
            REPS, load);
@@ -149,6 +164,9 @@ int main(int argc, char **argv)
     printf("  cross-check, vbi_run's own clock: configuration + setup_s wall min %.3f ms "
            "(median %.3f), setup_s alone min %.3f ms (median %.3f)\n",
            1e3 * rw[0], 1e3 * rwm, 1e3 * rs[0], 1e3 * rsm);
+    printf("  at the session's fast level (both probes; bench.h; least probe %.3f ms): whole "
+           "set-up CPU min %.3f ms (%d of %d processes)\n",
+           1e3 * t_ref, 1e3 * cpu_fast, fast, REPS);
     bench_figure("setup_seed_ms", 1e3 * cpu[0], "ms", "<=", 3.0);
     return 0;
 }

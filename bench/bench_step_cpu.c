@@ -19,13 +19,19 @@
  * means in issue 17's goals; those print as "figure:" lines
  * (bench/run.sh collects them).
  *
+ * Each repetition runs pinned to one vCPU (cpu 0 and 1 in turn) between
+ * two bench_probe calls on it (bench.h): beside each figure, how many
+ * repetitions had both probes at the session's fast level, their least
+ * time, and the least probe t_ref (2.2-2.3 ms when the session saw this
+ * machine's fast level at all).
+ *
  *   bench_step_cpu REPS      (from the repository root) */
+#define _GNU_SOURCE
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-#include "vbi/config.h"
-#include "vbi/solve.h"
+#include "bench.h"
 
 static double cpu_now(void)
 {
@@ -38,6 +44,8 @@ typedef struct timing {
     double run, step; /* s per step: whole vbi_run, integration only */
     double step_med;  /* the median of the integration's */
     long steps;
+    int reps;
+    double *sample; /* per repetition: integration per step, probe before, after (s) */
 } timing;
 
 static timing per_step(const char *const *sets, int reps)
@@ -64,13 +72,18 @@ static timing per_step(const char *const *sets, int reps)
         fprintf(stderr, "bench_step_cpu: %s\n", err.msg);
         exit(1);
     }
-    timing best = {1e30, 1e30, 0, 0};
+    timing best = {1e30, 1e30, 0, 0, reps, malloc(sizeof(double) * (size_t)reps * 3)};
     double *steps = malloc(sizeof(double) * (size_t)reps);
-    if (!steps)
+    if (!steps || !best.sample)
         exit(1);
+    double *before = best.sample + reps, *after = best.sample + 2 * (size_t)reps;
     for (int r = 0; r < reps; r++) {
         const struct timespec pause = {0, 25000000};
         nanosleep(&pause, NULL);
+        int cpu = r % 2;
+        if (bench_pin(cpu) != 0 && bench_pin(cpu = 0) != 0)
+            exit(1);
+        before[r] = bench_probe(cpu);
         vbi_results res;
         const double t0 = cpu_now();
         if (vbi_run(&c, m, NULL, &res, &err)) {
@@ -86,7 +99,9 @@ static timing per_step(const char *const *sets, int reps)
         if (steps[r] < best.step)
             best.step = steps[r];
         vbi_results_free(&res);
+        after[r] = bench_probe(cpu);
     }
+    memcpy(best.sample, steps, sizeof(double) * (size_t)reps);
     /* the median, by insertion sort (reps is small) */
     for (int i = 1; i < reps; i++)
         for (int j = i; j > 0 && steps[j - 1] > steps[j]; j--) {
@@ -125,7 +140,26 @@ int main(int argc, char **argv)
     printf("fem, 80 DOFs      %8.3f us/step  (median %.3f)\n", 1e6 * b.step, 1e6 * b.step_med);
     printf("fem, 200 DOFs     %8.3f us/step  (median %.3f)\n", 1e6 * d.step, 1e6 * d.step_med);
     printf("fem, 800 DOFs     %8.3f us/step  (median %.3f)\n", 1e6 * e.step, 1e6 * e.step_med);
+    const timing *all[4] = {&a, &b, &d, &e};
+    const char *const label[4] = {"modal (10 modes)", "fem, 80 DOFs", "fem, 200 DOFs",
+                                  "fem, 800 DOFs"};
+    double t_ref = INFINITY;
+    for (int k = 0; k < 4; k++)
+        for (int i = all[k]->reps; i < 3 * all[k]->reps; i++)
+            t_ref = fmin(t_ref, all[k]->sample[i]);
+    printf("integration only, at the session's fast level (both probes; bench.h; least probe "
+           "%.3f ms):\n",
+           1e3 * t_ref);
+    for (int k = 0; k < 4; k++) {
+        const int n = all[k]->reps;
+        int fast;
+        const double *v = all[k]->sample;
+        const double m = bench_fast_min(v, v + n, v + 2 * n, n, t_ref, &fast);
+        printf("%-17s %8.3f us/step  (%d of %d repetitions)\n", label[k], 1e6 * m, fast, n);
+    }
     printf("figure: modal_step_10modes_us %.3f us goal <= 0.25\n", 1e6 * a.step);
     printf("figure: fem_step_100el_us %.3f us goal <= 4\n", 1e6 * d.step);
+    for (int k = 0; k < 4; k++)
+        free(all[k]->sample);
     return 0;
 }
