@@ -10,6 +10,22 @@
 #include "common/alloc.h"
 #include "solve/sim_internal.h"
 
+/* Two doubles in one SSE2 register (GCC and Clang vector extensions): the
+ * loops over modes (and the site lanes below) take two independent lanes
+ * at a time, each lane doing the scalar expression's operations in its
+ * order, so every value is bitwise the scalar loop's (no reassociation, and
+ * -std=c11 contracts nothing into FMAs). */
+typedef double v2d __attribute__((vector_size(16)));
+
+static inline v2d v2_load(const double *p)
+{
+    v2d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void v2_store(double *p, v2d v) { memcpy(p, &v, sizeof v); }
+
 static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
 {
     const vbi_bridge *b = s->b;
@@ -38,15 +54,27 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
 
 static void modal_solve(const vbi_sim *s, double *y)
 {
-    for (int j = 0; j < s->k; j++)
-        y[j] /= s->bdiag[j];
+    const int k = s->k;
+    const double *bd = s->bdiag;
+    int j = 0;
+    for (; j + 2 <= k; j += 2)
+        v2_store(y + j, v2_load(y + j) / v2_load(bd + j));
+    for (; j < k; j++)
+        y[j] /= bd[j];
 }
 
 static void modal_history(vbi_sim *s, const double *d, const double *v, const double *a,
                           double *out)
 {
-    for (int j = 0; j < s->k; j++)
-        out[j] = s->a0 * d[j] + s->a2 * v[j] + a[j] + s->b2xw[j] * (s->a1 * d[j] + v[j]);
+    const int k = s->k;
+    const double a0 = s->a0, a1 = s->a1, a2 = s->a2, *bx = s->b2xw;
+    int j = 0;
+    for (; j + 2 <= k; j += 2) {
+        const v2d dj = v2_load(d + j), vj = v2_load(v + j);
+        v2_store(out + j, a0 * dj + a2 * vj + v2_load(a + j) + v2_load(bx + j) * (a1 * dj + vj));
+    }
+    for (; j < k; j++)
+        out[j] = a0 * d[j] + a2 * v[j] + a[j] + bx[j] * (a1 * d[j] + v[j]);
 }
 
 /* c[0] a + c[1] b + c[2] d + c[3] e, summed from 0 in that order (the
@@ -61,7 +89,26 @@ static inline double sum4(const double c[4], double a, double b, double d, doubl
     return w;
 }
 
-/* Every mode's value and slope at the contact. */
+/* out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]) for the k modes, two at a time. */
+static void sum4_modes(int k, const double c[4], const double *r0, const double *r1,
+                       const double *r2, const double *r3, double *out)
+{
+    const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
+    int j = 0;
+    for (; j + 2 <= k; j += 2) {
+        v2d w = {0, 0};
+        w += c0 * v2_load(r0 + j);
+        w += c1 * v2_load(r1 + j);
+        w += c2 * v2_load(r2 + j);
+        w += c3 * v2_load(r3 + j);
+        v2_store(out + j, w);
+    }
+    for (; j < k; j++)
+        out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]);
+}
+
+/* Every mode's value and slope at the contact (idx, the identity, was set
+ * once in modal_contacts_setup). */
 static void modal_contact_vector(const vbi_sim *s, contact *c)
 {
     const vbi_locator *L = &c->loc;
@@ -80,24 +127,18 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
     /* per mode the sum from 0 over the DOFs in DOF order, written out for
      * an interior element (four free DOFs) */
     double *restrict h = c->h, *restrict dh = c->dh;
-    int *restrict idx = c->idx;
     if (nf == 4) {
         const double *restrict r0 = row[0], *restrict r1 = row[1], *restrict r2 = row[2],
                                *restrict r3 = row[3];
-        for (int j = 0; j < k; j++) {
-            idx[j] = j;
-            h[j] = sum4(N, r0[j], r1[j], r2[j], r3[j]);
-        }
+        sum4_modes(k, N, r0, r1, r2, r3, h);
         /* the slope only enters the tyre damping's convective term (gdot) */
         if (c->ct > 0)
-            for (int j = 0; j < k; j++)
-                dh[j] = sum4(dN, r0[j], r1[j], r2[j], r3[j]);
+            sum4_modes(k, dN, r0, r1, r2, r3, dh);
     } else {
         for (int j = 0; j < k; j++) {
             double w = 0;
             for (int i = 0; i < nf; i++)
                 w += N[i] * row[i][j];
-            idx[j] = j;
             h[j] = w;
         }
         if (c->ct > 0)
@@ -114,8 +155,11 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
 
 static vbi_status modal_contacts_setup(vbi_sim *s, vbi_error *err)
 {
-    (void)s;
     (void)err;
+    /* a modal contact vector has every mode, in order */
+    for (int i = 0; i < s->nc; i++)
+        for (int j = 0; j < s->k; j++)
+            s->ct[i].idx[j] = j;
     return VBI_OK;
 }
 
@@ -130,8 +174,14 @@ static void modal_contact_columns(vbi_sim *s)
             memset(c->z, 0, sizeof(double) * (size_t)s->nb);
             continue;
         }
-        for (int j = 0; j < s->k; j++)
-            c->z[j] = c->h[j] / s->bdiag[j];
+        const int k = s->k;
+        const double *h = c->h, *bd = s->bdiag;
+        double *z = c->z;
+        int j = 0;
+        for (; j + 2 <= k; j += 2)
+            v2_store(z + j, v2_load(h + j) / v2_load(bd + j));
+        for (; j < k; j++)
+            z[j] = h[j] / bd[j];
     }
 }
 
@@ -153,26 +203,205 @@ static vbi_status modal_initial_acceleration(vbi_sim *s, vbi_error *err)
  * modes when corrected, or less Phi^T F (pure superposition) when not. */
 static void modal_prepare_responses(vbi_sim *s)
 {
-    memset(s->phiF, 0, sizeof(double) * (size_t)s->k);
+    const int k = s->k;
+    double *restrict phiF = s->phiF, *restrict phiFs = s->phiFs, *restrict qw = s->qw,
+                     *restrict qd = s->qd, *restrict qa = s->qa;
+    const double *restrict x = s->x, *restrict xd = s->xd, *restrict xdd = s->xdd,
+                           *restrict ibw2 = s->ibw2;
+    memset(phiF, 0, sizeof(double) * (size_t)k);
     for (int l = 0; l < s->n_on; l++) {
         const contact *ci = &s->ct[s->on[l]];
-        for (int j = 0; j < s->k; j++)
-            s->phiF[j] -= ci->h[j] * ci->force;
+        const double *restrict h = ci->h, F = ci->force;
+        int j = 0;
+        for (; j + 2 <= k; j += 2)
+            v2_store(phiF + j, v2_load(phiF + j) - v2_load(h + j) * F);
+        for (; j < k; j++)
+            phiF[j] -= h[j] * F;
     }
     const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
-    const double corr = s->static_correction ? 1.0 : 0.0;
-    for (int j = 0; j < s->k; j++) {
-        s->phiFs[j] = s->phiF[j] * s->ibw2[j];
-        s->qw[j] = s->x[j] - corr * s->phiFs[j];
-        s->qd[j] = s->qw[j] + be * s->xd[j];
-        s->qa[j] = s->xdd[j] + al * s->xd[j] - (1 - corr) * s->phiF[j];
+    const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
+    int j = 0;
+    for (; j + 2 <= k; j += 2) {
+        const v2d f = v2_load(phiF + j), fs = f * v2_load(ibw2 + j), v = v2_load(xd + j);
+        const v2d w = v2_load(x + j) - corr * fs;
+        v2_store(phiFs + j, fs);
+        v2_store(qw + j, w);
+        v2_store(qd + j, w + be * v);
+        v2_store(qa + j, v2_load(xdd + j) + al * v - uncorr * f);
     }
+    for (; j < k; j++) {
+        phiFs[j] = phiF[j] * ibw2[j];
+        qw[j] = x[j] - corr * phiFs[j];
+        qd[j] = qw[j] + be * xd[j];
+        qa[j] = xdd[j] + al * xd[j] - uncorr * phiF[j];
+    }
+}
+
+/* Every site's responses of a step in SIMD lanes (modal_site_responses):
+ * the sites' dot products and load sums side by side, one lane per site and
+ * quantity, each lane doing the scalar path's operations in its order
+ * (modal_site_response), so each lane's value is bitwise that path's. Made
+ * for every site the stepper has (n_sites), its lane tables rebuilt on the
+ * first step after a site was added or restricted (sites_changed) into
+ * storage sized when the site was added. */
+typedef struct modal_batch {
+    int cap;             /* sites the storage is for */
+    int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
+                            moment or shear, load sums */
+    int *w_site, *a_site, *d_site; /* site of each lane, -1 padding */
+    int *l_first, *l_n;  /* per site: its first load lane and their number */
+    int *l_q;            /* per load lane: its field (deflection..shear) */
+    double *cw, *ca;     /* k x nw, k x na: the sites' N rows, lane-minor */
+    double *cd1, *cd2;   /* k x nd: Mk and Mm rows (moment) or Vk and Vm (shear) */
+    double *it;          /* n_dofs x nl: the influence rows, transposed */
+    double *base;        /* nl: a load's own-element terms (0 elsewhere) */
+    double *vs, *vd;     /* nl: the static and dynamic load sums */
+    double *w, *a, *d;   /* nw, na, nd: the dot products */
+} modal_batch;
+
+static void batch_free(modal_batch *mb)
+{
+    if (!mb)
+        return;
+    void *p[] = {mb->w_site, mb->a_site, mb->d_site, mb->l_first, mb->l_n, mb->l_q,
+                 mb->cw,     mb->ca,     mb->cd1,    mb->cd2,     mb->it,  mb->base,
+                 mb->vs,     mb->vd,     mb->w,      mb->a,       mb->d};
+    for (size_t i = 0; i < sizeof p / sizeof *p; i++)
+        vbi_free(p[i]);
+    vbi_free(mb);
+}
+
+/* Storage for n sites: at most n + 1 lanes (padding) per dot group, 4 n
+ * load lanes. */
+static modal_batch *batch_alloc(int n, int k, int nfe)
+{
+    modal_batch *mb = vbi_calloc(1, sizeof *mb);
+    if (!mb)
+        return NULL;
+    const size_t n1 = (size_t)n + 1, nl = 4 * (size_t)n, kk = (size_t)k;
+    mb->cap = n;
+    mb->w_site = vbi_malloc(n1, sizeof(int));
+    mb->a_site = vbi_malloc(n1, sizeof(int));
+    mb->d_site = vbi_malloc(n1, sizeof(int));
+    mb->l_first = vbi_malloc((size_t)n, sizeof(int));
+    mb->l_n = vbi_malloc((size_t)n, sizeof(int));
+    mb->l_q = vbi_malloc(nl, sizeof(int));
+    mb->cw = vbi_malloc(kk * n1, sizeof(double));
+    mb->ca = vbi_malloc(kk * n1, sizeof(double));
+    mb->cd1 = vbi_malloc(kk * n1, sizeof(double));
+    mb->cd2 = vbi_malloc(kk * n1, sizeof(double));
+    mb->it = vbi_malloc((size_t)nfe * nl, sizeof(double));
+    mb->base = vbi_calloc(nl, sizeof(double));
+    mb->vs = vbi_malloc(nl, sizeof(double));
+    mb->vd = vbi_malloc(nl, sizeof(double));
+    mb->w = vbi_malloc(n1, sizeof(double));
+    mb->a = vbi_malloc(n1, sizeof(double));
+    mb->d = vbi_malloc(n1, sizeof(double));
+    if (!mb->w_site || !mb->a_site || !mb->d_site || !mb->l_first || !mb->l_n || !mb->l_q ||
+        !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 || !mb->it || !mb->base || !mb->vs ||
+        !mb->vd || !mb->w || !mb->a || !mb->d) {
+        batch_free(mb);
+        return NULL;
+    }
+    return mb;
+}
+
+/* The fields whose load sums a site needs (modal_site_response). */
+static int site_load_fields(const vbi_sim *s, const site *st)
+{
+    return ((st->fields >> 4) | (s->static_correction ? st->fields : 0)) & 15;
+}
+
+/* Lane l of a k-row group: row j of its coefficients at c[j * n + l]. */
+static void batch_lane(int k, int n, double *c, int l, const double *row)
+{
+    for (int j = 0; j < k; j++)
+        c[(size_t)j * n + l] = row ? row[j] : 0.0;
+}
+
+/* The lane tables of the sites as they are now. */
+static void batch_build(vbi_sim *s)
+{
+    modal_batch *mb = s->mbatch;
+    const int k = s->k, nfe = s->b->n_dofs, ns = s->n_sites;
+    int nw = 0, na = 0, nd = 0, nl = 0;
+    for (int i = 0; i < ns; i++) {
+        const site *st = &s->sites[i];
+        const int f = st->fields;
+        nw += (f & VBI_SECTION_DEFLECTION) != 0;
+        na += (f & VBI_SECTION_ACCELERATION) != 0;
+        nd += st->is_support ? (f & VBI_SECTION_SHEAR) != 0 : (f & VBI_SECTION_MOMENT) != 0;
+    }
+    mb->nw = nw + (nw & 1);
+    mb->na = na + (na & 1);
+    mb->nd = nd + (nd & 1);
+    nw = na = nd = 0;
+    for (int i = 0; i < ns; i++) {
+        const site *st = &s->sites[i];
+        const int f = st->fields;
+        const double *rn = st->mrow, *r1 = rn + (st->is_support ? 3 : 1) * k,
+                     *r2 = rn + (st->is_support ? 4 : 2) * k;
+        if (f & VBI_SECTION_DEFLECTION) {
+            mb->w_site[nw] = i;
+            batch_lane(k, mb->nw, mb->cw, nw++, rn);
+        }
+        if (f & VBI_SECTION_ACCELERATION) {
+            mb->a_site[na] = i;
+            batch_lane(k, mb->na, mb->ca, na++, rn);
+        }
+        if (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) {
+            mb->d_site[nd] = i;
+            batch_lane(k, mb->nd, mb->cd1, nd, r1);
+            batch_lane(k, mb->nd, mb->cd2, nd++, r2);
+        }
+        const int lf = site_load_fields(s, st);
+        mb->l_first[i] = nl;
+        for (int q = 0; q < 4; q++)
+            if (lf & (1 << q))
+                mb->l_q[nl++] = q;
+        mb->l_n[i] = nl - mb->l_first[i];
+    }
+    if (nw & 1) {
+        mb->w_site[nw] = -1;
+        batch_lane(k, mb->nw, mb->cw, nw, NULL);
+    }
+    if (na & 1) {
+        mb->a_site[na] = -1;
+        batch_lane(k, mb->na, mb->ca, na, NULL);
+    }
+    if (nd & 1) {
+        mb->d_site[nd] = -1;
+        batch_lane(k, mb->nd, mb->cd1, nd, NULL);
+        batch_lane(k, mb->nd, mb->cd2, nd, NULL);
+    }
+    if (nl & 1)
+        mb->l_q[nl++] = -1;
+    mb->nl = nl;
+    for (int i = 0; i < ns; i++) {
+        const site *st = &s->sites[i];
+        for (int p = 0; p < mb->l_n[i]; p++) {
+            const double *row = st->infl + (size_t)mb->l_q[mb->l_first[i] + p] * nfe;
+            for (int g = 0; g < nfe; g++)
+                mb->it[(size_t)g * nl + mb->l_first[i] + p] = row[g];
+        }
+    }
+    if (nl > 0 && mb->l_q[nl - 1] < 0)
+        for (int g = 0; g < nfe; g++)
+            mb->it[(size_t)g * nl + nl - 1] = 0;
+    for (int l = 0; l < nl; l++)
+        mb->base[l] = 0;
+    s->sites_changed = 0;
 }
 
 static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
 {
     st->mrow = vbi_calloc(5 * (size_t)s->k, sizeof(double));
     if (!st->mrow)
+        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
+    /* the batch for every site so far, this one included */
+    batch_free(s->mbatch);
+    s->mbatch = batch_alloc(s->n_sites, s->k, s->b->n_dofs);
+    if (!s->mbatch)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     return VBI_OK;
 }
@@ -283,15 +512,157 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
     solve_section_unasked(sta, f >> 4);
 }
 
-/* Every site of a step in one call (no per-site dispatch or cache copies);
- * the sites' caches are left stale for vbi_sim_site_response to redo. */
+/* out[l] = sum_j c[j n + l] b[j] for the n lanes, two at a time, each lane
+ * summed as dot2_k(k, row, b, NULL, NULL) sums it (four partial sums over
+ * j mod 4, the tail into the first, then (p0 + p1) + (p2 + p3)). */
+static void lanes_dot(int k, int n, const double *c, const double *b, double *out)
+{
+    for (int l = 0; l < n; l += 2) {
+        const double *cl = c + l;
+        v2d p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
+        int j = 0;
+        for (; j + 4 <= k; j += 4) {
+            p0 += v2_load(cl + (size_t)j * n) * b[j];
+            p1 += v2_load(cl + (size_t)(j + 1) * n) * b[j + 1];
+            p2 += v2_load(cl + (size_t)(j + 2) * n) * b[j + 2];
+            p3 += v2_load(cl + (size_t)(j + 3) * n) * b[j + 3];
+        }
+        for (; j < k; j++)
+            p0 += v2_load(cl + (size_t)j * n) * b[j];
+        v2_store(out + l, (p0 + p1) + (p2 + p3));
+    }
+}
+
+/* The same for sum_j c1 b_j + c2 d_j, as dot2_k(k, row1, b, row2, d). */
+static void lanes_dot2(int k, int n, const double *c1, const double *b, const double *c2,
+                       const double *d, double *out)
+{
+    for (int l = 0; l < n; l += 2) {
+        const double *e = c1 + l, *f = c2 + l;
+        v2d p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
+        int j = 0;
+        for (; j + 4 <= k; j += 4) {
+            const size_t o = (size_t)j * n;
+            p0 += v2_load(e + o) * b[j] + v2_load(f + o) * d[j];
+            p1 += v2_load(e + o + n) * b[j + 1] + v2_load(f + o + n) * d[j + 1];
+            p2 += v2_load(e + o + 2 * n) * b[j + 2] + v2_load(f + o + 2 * n) * d[j + 2];
+            p3 += v2_load(e + o + 3 * n) * b[j + 3] + v2_load(f + o + 3 * n) * d[j + 3];
+        }
+        for (; j < k; j++)
+            p0 += v2_load(e + (size_t)j * n) * b[j] + v2_load(f + (size_t)j * n) * d[j];
+        v2_store(out + l, (p0 + p1) + (p2 + p3));
+    }
+}
+
+/* The load sums of every load lane, the loads in order: per load
+ * g = own + sum_i N_i row[dof_i] (from 0, in DOF order), then
+ * vs += g F0, vd += g F, each lane as solve_site_loads forms its field. */
+static void lanes_loads(vbi_sim *s, modal_batch *mb)
+{
+    const int nl = mb->nl;
+    for (int l = 0; l < nl; l++)
+        mb->vs[l] = mb->vd[l] = 0;
+    for (int l = 0; l < s->n_on; l++) {
+        const load_dofs *L = &s->ldofs[l];
+        /* the sites in the load's element: its own-element terms */
+        int own = 0;
+        for (int i = 0; i < s->n_sites; i++) {
+            const site *st = &s->sites[i];
+            if (st->element != s->sloads[l].element || !mb->l_n[i])
+                continue;
+            vbi_located_load unit = s->sloads[l];
+            const double zero[4] = {0, 0, 0, 0};
+            vbi_section o;
+            unit.force = 1;
+            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &o);
+            for (int p = 0; p < mb->l_n[i]; p++)
+                mb->base[mb->l_first[i] + p] = solve_section_field(&o, mb->l_q[mb->l_first[i] + p]);
+            own = 1;
+        }
+        const double F0 = s->sloads[l].force, F = s->loads[l].force;
+        if (L->n == 4) { /* an interior element: the four terms written out */
+            const double *r0 = mb->it + (size_t)L->dof[0] * nl,
+                         *r1 = mb->it + (size_t)L->dof[1] * nl,
+                         *r2 = mb->it + (size_t)L->dof[2] * nl,
+                         *r3 = mb->it + (size_t)L->dof[3] * nl;
+            const double N0 = L->N[0], N1 = L->N[1], N2 = L->N[2], N3 = L->N[3];
+            for (int q = 0; q < nl; q += 2) {
+                v2d f = {0, 0};
+                f += v2_load(r0 + q) * N0;
+                f += v2_load(r1 + q) * N1;
+                f += v2_load(r2 + q) * N2;
+                f += v2_load(r3 + q) * N3;
+                const v2d g = v2_load(mb->base + q) + f;
+                v2_store(mb->vs + q, v2_load(mb->vs + q) + g * F0);
+                v2_store(mb->vd + q, v2_load(mb->vd + q) + g * F);
+            }
+        } else {
+            for (int q = 0; q < nl; q += 2) {
+                v2d f = {0, 0};
+                for (int i = 0; i < L->n; i++)
+                    f += v2_load(mb->it + (size_t)L->dof[i] * nl + q) * L->N[i];
+                const v2d g = v2_load(mb->base + q) + f;
+                v2_store(mb->vs + q, v2_load(mb->vs + q) + g * F0);
+                v2_store(mb->vd + q, v2_load(mb->vd + q) + g * F);
+            }
+        }
+        if (own)
+            for (int q = 0; q < nl; q++)
+                mb->base[q] = 0;
+    }
+}
+
+/* Every site of a step in one call: the sites' lanes (modal_batch), each
+ * site's response assembled from them as modal_site_response assembles it
+ * and cached (st->step), the asked ones copied out. */
 static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
                                  vbi_section *sta, double *acc)
 {
+    modal_batch *mb = s->mbatch;
+    if (s->sites_changed)
+        batch_build(s);
+    const int k = s->k, corr = s->static_correction, loaded = s->n_on > 0;
+    if (loaded)
+        lanes_loads(s, mb);
+    lanes_dot(k, mb->nw, mb->cw, s->qw, mb->w);
+    lanes_dot(k, mb->na, mb->ca, s->xdd, mb->a);
+    lanes_dot2(k, mb->nd, mb->cd1, s->qd, mb->cd2, s->qa, mb->d);
+    for (int i = 0; i < s->n_sites; i++) {
+        site *st = &s->sites[i];
+        double dq[4] = {0, 0, 0, 0}, sq[4] = {0, 0, 0, 0};
+        if (loaded)
+            for (int p = 0; p < mb->l_n[i]; p++) {
+                const int l = mb->l_first[i] + p;
+                sq[mb->l_q[l]] = mb->vs[l];
+                if (corr)
+                    dq[mb->l_q[l]] = mb->vd[l];
+            }
+        st->dyn = (vbi_section){dq[0], dq[1], dq[2], dq[3]};
+        st->sta = (vbi_section){sq[0], sq[1], sq[2], sq[3]};
+        st->acc = NAN;
+        st->step = s->step;
+    }
+    for (int l = 0; l < mb->nw && mb->w_site[l] >= 0; l++)
+        s->sites[mb->w_site[l]].dyn.deflection += mb->w[l];
+    for (int l = 0; l < mb->na && mb->a_site[l] >= 0; l++)
+        s->sites[mb->a_site[l]].acc = mb->a[l];
+    for (int l = 0; l < mb->nd && mb->d_site[l] >= 0; l++) {
+        site *st = &s->sites[mb->d_site[l]];
+        if (st->is_support)
+            st->dyn.shear += mb->d[l];
+        else
+            st->dyn.moment += mb->d[l];
+    }
+    for (int i = 0; i < s->n_sites; i++) {
+        site *st = &s->sites[i];
+        solve_section_unasked(&st->dyn, st->fields);
+        solve_section_unasked(&st->sta, st->fields >> 4);
+    }
     for (int p = 0; p < n; p++) {
-        site *st = &s->sites[ids[p]];
-        st->step = -1;
-        modal_site_response(s, st, &dyn[p], &sta[p], &acc[p]);
+        const site *st = &s->sites[ids[p]];
+        dyn[p] = st->dyn;
+        sta[p] = st->sta;
+        acc[p] = st->acc;
     }
 }
 
@@ -305,13 +676,37 @@ static int modal_free_step(vbi_sim *s)
     const int k = s->k;
     const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
     const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
-    const double corr = s->static_correction ? 1.0 : 0.0;
+    const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
     double *restrict x = s->x, *restrict xn = s->xn, *restrict xd = s->xd, *restrict xdd = s->xdd;
     double *restrict phiF = s->phiF, *restrict phiFs = s->phiFs, *restrict qw = s->qw,
                      *restrict qd = s->qd, *restrict qa = s->qa;
     const double *restrict b2xw = s->b2xw, *restrict bdiag = s->bdiag, *restrict ibw2 = s->ibw2;
-    int finite = 1;
-    for (int j = 0; j < k; j++) {
+    /* finiteness: y - y and acc - acc are 0 for finite values, NaN for an
+     * infinity or a NaN, and any NaN makes the sum NaN */
+    v2d chk = {0, 0};
+    int j = 0;
+    for (; j + 2 <= k; j += 2) {
+        const v2d d = v2_load(x + j), v = v2_load(xd + j), a = v2_load(xdd + j);
+        v2d y = a0 * d + a2 * v + a + v2_load(b2xw + j) * (a1 * d + v);
+        y /= v2_load(bdiag + j);
+        const v2d dx = y - d;
+        const v2d acc = a0 * dx - a2 * v - a;
+        const v2d vel = a1 * dx - v;
+        v2_store(xn + j, d);
+        v2_store(x + j, y);
+        v2_store(xd + j, vel);
+        v2_store(xdd + j, acc);
+        chk += (y - y) + (acc - acc);
+        const v2d f = {0, 0}; /* Phi^T F of no load */
+        const v2d fs = f * v2_load(ibw2 + j), w = y - corr * fs;
+        v2_store(phiF + j, f);
+        v2_store(phiFs + j, fs);
+        v2_store(qw + j, w);
+        v2_store(qd + j, w + be * vel);
+        v2_store(qa + j, acc + al * vel - uncorr * f);
+    }
+    int finite = chk[0] == 0 && chk[1] == 0;
+    for (; j < k; j++) {
         const double d = x[j], v = xd[j], a = xdd[j];
         double y = a0 * d + a2 * v + a + b2xw[j] * (a1 * d + v);
         y /= bdiag[j];
@@ -328,7 +723,7 @@ static int modal_free_step(vbi_sim *s)
         phiFs[j] = f * ibw2[j];
         qw[j] = y - corr * phiFs[j];
         qd[j] = qw[j] + be * vel;
-        qa[j] = acc + al * vel - (1 - corr) * f;
+        qa[j] = acc + al * vel - uncorr * f;
     }
     return finite;
 }
@@ -349,6 +744,7 @@ static void modal_release(vbi_sim *s)
     vbi_free(s->bw2);
     vbi_free(s->ibw2);
     vbi_free(s->phiT);
+    batch_free(s->mbatch);
 }
 
 const bridge_ops solve_bridge_modal = {

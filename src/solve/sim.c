@@ -560,6 +560,7 @@ static vbi_status add_site(vbi_sim *s, double x, int side, int is_support, int *
     memcpy(st->N, loc.N, sizeof st->N);
     vbi_section_prepare(s->b, loc.element, loc.s, side, &st->op);
     s->n_sites++; /* from here on destroy frees it */
+    s->sites_changed = 1;
     const int nfe = s->b->n_dofs; /* the flexibility rows live in FE DOFs on both paths */
     st->infl = vbi_calloc(4 * (size_t)nfe, sizeof(double));
     if (!st->infl)
@@ -609,6 +610,7 @@ void vbi_sim_site_restrict(vbi_sim *s, int id, int fields)
     }
     st->fields |= fields & VBI_SECTION_ALL;
     st->step = -1; /* what is cached may lack a field now asked for */
+    s->sites_changed = 1;
 }
 
 void vbi_sim_site_response(vbi_sim *s, int id, vbi_section *dynamic, vbi_section *stat,

@@ -183,6 +183,8 @@ struct vbi_sim {
     /* responses */
     int n_sites, sites_cap;
     site *sites;
+    int sites_changed;           /* a site added or restricted since the fast path's last look */
+    struct modal_batch *mbatch;  /* modal: every site's responses in SIMD lanes (bridge_modal.c) */
     int n_on;
     int *on;                          /* contacts on the bridge this step */
     vbi_located_load *loads, *sloads; /* on-bridge wheel loads: dynamic, static */
