@@ -10,21 +10,6 @@
 #include "common/alloc.h"
 #include "solve/sim_internal.h"
 
-/* Two doubles in one SSE2 register (GCC and Clang vector extensions): the
- * loops over modes (and the site lanes below) take two independent lanes
- * at a time, each lane doing the scalar expression's operations in its
- * order, so every value is bitwise the scalar loop's (no reassociation, and
- * -std=c11 contracts nothing into FMAs). */
-typedef double v2d __attribute__((vector_size(16)));
-
-static inline v2d v2_load(const double *p)
-{
-    v2d v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
-
-static inline void v2_store(double *p, v2d v) { memcpy(p, &v, sizeof v); }
 
 static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
 {
@@ -58,7 +43,7 @@ static void modal_solve(const vbi_sim *s, double *y)
     const double *bd = s->bdiag;
     int j = 0;
     for (; j + 2 <= k; j += 2)
-        v2_store(y + j, v2_load(y + j) / v2_load(bd + j));
+        solve_v2_store(y + j, solve_v2_load(y + j) / solve_v2_load(bd + j));
     for (; j < k; j++)
         y[j] /= bd[j];
 }
@@ -70,8 +55,8 @@ static void modal_history(vbi_sim *s, const double *d, const double *v, const do
     const double a0 = s->a0, a1 = s->a1, a2 = s->a2, *bx = s->b2xw;
     int j = 0;
     for (; j + 2 <= k; j += 2) {
-        const v2d dj = v2_load(d + j), vj = v2_load(v + j);
-        v2_store(out + j, a0 * dj + a2 * vj + v2_load(a + j) + v2_load(bx + j) * (a1 * dj + vj));
+        const solve_v2 dj = solve_v2_load(d + j), vj = solve_v2_load(v + j);
+        solve_v2_store(out + j, a0 * dj + a2 * vj + solve_v2_load(a + j) + solve_v2_load(bx + j) * (a1 * dj + vj));
     }
     for (; j < k; j++)
         out[j] = a0 * d[j] + a2 * v[j] + a[j] + bx[j] * (a1 * d[j] + v[j]);
@@ -96,12 +81,12 @@ static void sum4_modes(int k, const double c[4], const double *r0, const double 
     const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
     int j = 0;
     for (; j + 2 <= k; j += 2) {
-        v2d w = {0, 0};
-        w += c0 * v2_load(r0 + j);
-        w += c1 * v2_load(r1 + j);
-        w += c2 * v2_load(r2 + j);
-        w += c3 * v2_load(r3 + j);
-        v2_store(out + j, w);
+        solve_v2 w = {0, 0};
+        w += c0 * solve_v2_load(r0 + j);
+        w += c1 * solve_v2_load(r1 + j);
+        w += c2 * solve_v2_load(r2 + j);
+        w += c3 * solve_v2_load(r3 + j);
+        solve_v2_store(out + j, w);
     }
     for (; j < k; j++)
         out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]);
@@ -179,7 +164,7 @@ static void modal_contact_columns(vbi_sim *s)
         double *z = c->z;
         int j = 0;
         for (; j + 2 <= k; j += 2)
-            v2_store(z + j, v2_load(h + j) / v2_load(bd + j));
+            solve_v2_store(z + j, solve_v2_load(h + j) / solve_v2_load(bd + j));
         for (; j < k; j++)
             z[j] = h[j] / bd[j];
     }
@@ -214,7 +199,7 @@ static void modal_prepare_responses(vbi_sim *s)
         const double *restrict h = ci->h, F = ci->force;
         int j = 0;
         for (; j + 2 <= k; j += 2)
-            v2_store(phiF + j, v2_load(phiF + j) - v2_load(h + j) * F);
+            solve_v2_store(phiF + j, solve_v2_load(phiF + j) - solve_v2_load(h + j) * F);
         for (; j < k; j++)
             phiF[j] -= h[j] * F;
     }
@@ -222,12 +207,12 @@ static void modal_prepare_responses(vbi_sim *s)
     const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
     int j = 0;
     for (; j + 2 <= k; j += 2) {
-        const v2d f = v2_load(phiF + j), fs = f * v2_load(ibw2 + j), v = v2_load(xd + j);
-        const v2d w = v2_load(x + j) - corr * fs;
-        v2_store(phiFs + j, fs);
-        v2_store(qw + j, w);
-        v2_store(qd + j, w + be * v);
-        v2_store(qa + j, v2_load(xdd + j) + al * v - uncorr * f);
+        const solve_v2 f = solve_v2_load(phiF + j), fs = f * solve_v2_load(ibw2 + j), v = solve_v2_load(xd + j);
+        const solve_v2 w = solve_v2_load(x + j) - corr * fs;
+        solve_v2_store(phiFs + j, fs);
+        solve_v2_store(qw + j, w);
+        solve_v2_store(qd + j, w + be * v);
+        solve_v2_store(qa + j, solve_v2_load(xdd + j) + al * v - uncorr * f);
     }
     for (; j < k; j++) {
         phiFs[j] = phiF[j] * ibw2[j];
@@ -248,24 +233,30 @@ typedef struct modal_batch {
     int cap;             /* sites the storage is for */
     int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
                             moment or shear, load sums */
-    int *w_site, *a_site, *d_site; /* site of each lane, -1 padding */
     int *l_first, *l_n;  /* per site: its first load lane and their number */
-    int *l_q;            /* per load lane: its field (deflection..shear) */
+    int *l_q;            /* per load lane: its field (deflection..shear), -1 padding */
     double *cw, *ca;     /* k x nw, k x na: the sites' N rows, lane-minor */
     double *cd1, *cd2;   /* k x nd: Mk and Mm rows (moment) or Vk and Vm (shear) */
     double *it;          /* n_dofs x nl: the influence rows, transposed */
     double *base;        /* nl: a load's own-element terms (0 elsewhere) */
     double *vs, *vd;     /* nl: the static and dynamic load sums */
     double *w, *a, *d;   /* nw, na, nd: the dot products */
+    /* where each lane's value goes in the sites' caches (st->dyn, st->sta,
+     * st->acc), or into `spare` where nothing reads it (padding, a field
+     * not asked for) */
+    double **pw, **pa, **pd, **ps, **pv; /* deflection, acceleration, moment or
+                                            shear; static and dynamic load sums */
+    vbi_section *dyn0, *sta0; /* per site: 0 in the fields asked for, NaN in the others */
+    double spare;
 } modal_batch;
 
 static void batch_free(modal_batch *mb)
 {
     if (!mb)
         return;
-    void *p[] = {mb->w_site, mb->a_site, mb->d_site, mb->l_first, mb->l_n, mb->l_q,
-                 mb->cw,     mb->ca,     mb->cd1,    mb->cd2,     mb->it,  mb->base,
-                 mb->vs,     mb->vd,     mb->w,      mb->a,       mb->d};
+    void *p[] = {mb->l_first, mb->l_n, mb->l_q, mb->cw, mb->ca, mb->cd1, mb->cd2,
+                 mb->it,      mb->base, mb->vs, mb->vd, mb->w,  mb->a,   mb->d,
+                 mb->pw,      mb->pa,   mb->pd, mb->ps, mb->pv, mb->dyn0, mb->sta0};
     for (size_t i = 0; i < sizeof p / sizeof *p; i++)
         vbi_free(p[i]);
     vbi_free(mb);
@@ -280,9 +271,6 @@ static modal_batch *batch_alloc(int n, int k, int nfe)
         return NULL;
     const size_t n1 = (size_t)n + 1, nl = 4 * (size_t)n, kk = (size_t)k;
     mb->cap = n;
-    mb->w_site = vbi_malloc(n1, sizeof(int));
-    mb->a_site = vbi_malloc(n1, sizeof(int));
-    mb->d_site = vbi_malloc(n1, sizeof(int));
     mb->l_first = vbi_malloc((size_t)n, sizeof(int));
     mb->l_n = vbi_malloc((size_t)n, sizeof(int));
     mb->l_q = vbi_malloc(nl, sizeof(int));
@@ -297,9 +285,16 @@ static modal_batch *batch_alloc(int n, int k, int nfe)
     mb->w = vbi_malloc(n1, sizeof(double));
     mb->a = vbi_malloc(n1, sizeof(double));
     mb->d = vbi_malloc(n1, sizeof(double));
-    if (!mb->w_site || !mb->a_site || !mb->d_site || !mb->l_first || !mb->l_n || !mb->l_q ||
-        !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 || !mb->it || !mb->base || !mb->vs ||
-        !mb->vd || !mb->w || !mb->a || !mb->d) {
+    mb->pw = vbi_malloc(n1, sizeof(double *));
+    mb->pa = vbi_malloc(n1, sizeof(double *));
+    mb->pd = vbi_malloc(n1, sizeof(double *));
+    mb->ps = vbi_malloc(nl, sizeof(double *));
+    mb->pv = vbi_malloc(nl, sizeof(double *));
+    mb->dyn0 = vbi_malloc((size_t)n, sizeof(vbi_section));
+    mb->sta0 = vbi_malloc((size_t)n, sizeof(vbi_section));
+    if (!mb->l_first || !mb->l_n || !mb->l_q || !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 ||
+        !mb->it || !mb->base || !mb->vs || !mb->vd || !mb->w || !mb->a || !mb->d || !mb->pw ||
+        !mb->pa || !mb->pd || !mb->ps || !mb->pv || !mb->dyn0 || !mb->sta0) {
         batch_free(mb);
         return NULL;
     }
@@ -319,63 +314,91 @@ static void batch_lane(int k, int n, double *c, int l, const double *row)
         c[(size_t)j * n + l] = row ? row[j] : 0.0;
 }
 
-/* The lane tables of the sites as they are now. */
-static void batch_build(vbi_sim *s)
+/* A section with 0 in the fields asked for (bits 0..3 of f) and NaN in the others. */
+static vbi_section section_template(int f)
 {
-    modal_batch *mb = s->mbatch;
-    const int k = s->k, nfe = s->b->n_dofs, ns = s->n_sites;
-    int nw = 0, na = 0, nd = 0, nl = 0;
+    vbi_section v = {0, 0, 0, 0};
+    solve_section_unasked(&v, f);
+    return v;
+}
+
+/* The dot-product lanes of the sites as they are now. */
+static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
+{
+    const int k = s->k, ns = s->n_sites;
+    int nw = 0, na = 0, nd = 0;
     for (int i = 0; i < ns; i++) {
         const site *st = &s->sites[i];
         const int f = st->fields;
         nw += (f & VBI_SECTION_DEFLECTION) != 0;
         na += (f & VBI_SECTION_ACCELERATION) != 0;
-        nd += st->is_support ? (f & VBI_SECTION_SHEAR) != 0 : (f & VBI_SECTION_MOMENT) != 0;
+        nd += (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) != 0;
     }
     mb->nw = nw + (nw & 1);
     mb->na = na + (na & 1);
     mb->nd = nd + (nd & 1);
+    for (int l = 0; l < mb->nw; l++) {
+        mb->pw[l] = &mb->spare;
+        batch_lane(k, mb->nw, mb->cw, l, NULL);
+    }
+    for (int l = 0; l < mb->na; l++) {
+        mb->pa[l] = &mb->spare;
+        batch_lane(k, mb->na, mb->ca, l, NULL);
+    }
+    for (int l = 0; l < mb->nd; l++) {
+        mb->pd[l] = &mb->spare;
+        batch_lane(k, mb->nd, mb->cd1, l, NULL);
+        batch_lane(k, mb->nd, mb->cd2, l, NULL);
+    }
     nw = na = nd = 0;
     for (int i = 0; i < ns; i++) {
-        const site *st = &s->sites[i];
+        site *st = &s->sites[i];
         const int f = st->fields;
         const double *rn = st->mrow, *r1 = rn + (st->is_support ? 3 : 1) * k,
                      *r2 = rn + (st->is_support ? 4 : 2) * k;
         if (f & VBI_SECTION_DEFLECTION) {
-            mb->w_site[nw] = i;
+            mb->pw[nw] = &st->dyn.deflection;
             batch_lane(k, mb->nw, mb->cw, nw++, rn);
         }
         if (f & VBI_SECTION_ACCELERATION) {
-            mb->a_site[na] = i;
+            mb->pa[na] = &st->acc;
             batch_lane(k, mb->na, mb->ca, na++, rn);
         }
         if (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) {
-            mb->d_site[nd] = i;
+            mb->pd[nd] = st->is_support ? &st->dyn.shear : &st->dyn.moment;
             batch_lane(k, mb->nd, mb->cd1, nd, r1);
             batch_lane(k, mb->nd, mb->cd2, nd++, r2);
         }
-        const int lf = site_load_fields(s, st);
+    }
+}
+
+/* The load lanes: per site the fields of site_load_fields, in field order;
+ * each lane's sums go to the site's static field when asked for and, with
+ * the static correction, to its dynamic one when asked for. */
+static void batch_load_lanes(vbi_sim *s, modal_batch *mb)
+{
+    const int nfe = s->b->n_dofs, ns = s->n_sites;
+    int nl = 0;
+    for (int i = 0; i < ns; i++) {
+        site *st = &s->sites[i];
+        const int f = st->fields, lf = site_load_fields(s, st);
         mb->l_first[i] = nl;
         for (int q = 0; q < 4; q++)
-            if (lf & (1 << q))
-                mb->l_q[nl++] = q;
+            if (lf & (1 << q)) {
+                mb->l_q[nl] = q;
+                mb->ps[nl] = (f >> 4) & (1 << q) ? solve_section_field_at(&st->sta, q) : &mb->spare;
+                mb->pv[nl] = s->static_correction && (f & (1 << q))
+                                 ? solve_section_field_at(&st->dyn, q)
+                                 : &mb->spare;
+                nl++;
+            }
         mb->l_n[i] = nl - mb->l_first[i];
     }
-    if (nw & 1) {
-        mb->w_site[nw] = -1;
-        batch_lane(k, mb->nw, mb->cw, nw, NULL);
+    if (nl & 1) {
+        mb->l_q[nl] = -1;
+        mb->ps[nl] = mb->pv[nl] = &mb->spare;
+        nl++;
     }
-    if (na & 1) {
-        mb->a_site[na] = -1;
-        batch_lane(k, mb->na, mb->ca, na, NULL);
-    }
-    if (nd & 1) {
-        mb->d_site[nd] = -1;
-        batch_lane(k, mb->nd, mb->cd1, nd, NULL);
-        batch_lane(k, mb->nd, mb->cd2, nd, NULL);
-    }
-    if (nl & 1)
-        mb->l_q[nl++] = -1;
     mb->nl = nl;
     for (int i = 0; i < ns; i++) {
         const site *st = &s->sites[i];
@@ -390,6 +413,18 @@ static void batch_build(vbi_sim *s)
             mb->it[(size_t)g * nl + nl - 1] = 0;
     for (int l = 0; l < nl; l++)
         mb->base[l] = 0;
+}
+
+/* The lane tables of the sites as they are now. */
+static void batch_build(vbi_sim *s)
+{
+    modal_batch *mb = s->mbatch;
+    batch_dot_lanes(s, mb);
+    batch_load_lanes(s, mb);
+    for (int i = 0; i < s->n_sites; i++) {
+        mb->dyn0[i] = section_template(s->sites[i].fields);
+        mb->sta0[i] = section_template(s->sites[i].fields >> 4);
+    }
     s->sites_changed = 0;
 }
 
@@ -519,17 +554,17 @@ static void lanes_dot(int k, int n, const double *c, const double *b, double *ou
 {
     for (int l = 0; l < n; l += 2) {
         const double *cl = c + l;
-        v2d p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
+        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
         int j = 0;
         for (; j + 4 <= k; j += 4) {
-            p0 += v2_load(cl + (size_t)j * n) * b[j];
-            p1 += v2_load(cl + (size_t)(j + 1) * n) * b[j + 1];
-            p2 += v2_load(cl + (size_t)(j + 2) * n) * b[j + 2];
-            p3 += v2_load(cl + (size_t)(j + 3) * n) * b[j + 3];
+            p0 += solve_v2_load(cl + (size_t)j * n) * b[j];
+            p1 += solve_v2_load(cl + (size_t)(j + 1) * n) * b[j + 1];
+            p2 += solve_v2_load(cl + (size_t)(j + 2) * n) * b[j + 2];
+            p3 += solve_v2_load(cl + (size_t)(j + 3) * n) * b[j + 3];
         }
         for (; j < k; j++)
-            p0 += v2_load(cl + (size_t)j * n) * b[j];
-        v2_store(out + l, (p0 + p1) + (p2 + p3));
+            p0 += solve_v2_load(cl + (size_t)j * n) * b[j];
+        solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
     }
 }
 
@@ -539,18 +574,18 @@ static void lanes_dot2(int k, int n, const double *c1, const double *b, const do
 {
     for (int l = 0; l < n; l += 2) {
         const double *e = c1 + l, *f = c2 + l;
-        v2d p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
+        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
         int j = 0;
         for (; j + 4 <= k; j += 4) {
             const size_t o = (size_t)j * n;
-            p0 += v2_load(e + o) * b[j] + v2_load(f + o) * d[j];
-            p1 += v2_load(e + o + n) * b[j + 1] + v2_load(f + o + n) * d[j + 1];
-            p2 += v2_load(e + o + 2 * n) * b[j + 2] + v2_load(f + o + 2 * n) * d[j + 2];
-            p3 += v2_load(e + o + 3 * n) * b[j + 3] + v2_load(f + o + 3 * n) * d[j + 3];
+            p0 += solve_v2_load(e + o) * b[j] + solve_v2_load(f + o) * d[j];
+            p1 += solve_v2_load(e + o + n) * b[j + 1] + solve_v2_load(f + o + n) * d[j + 1];
+            p2 += solve_v2_load(e + o + 2 * n) * b[j + 2] + solve_v2_load(f + o + 2 * n) * d[j + 2];
+            p3 += solve_v2_load(e + o + 3 * n) * b[j + 3] + solve_v2_load(f + o + 3 * n) * d[j + 3];
         }
         for (; j < k; j++)
-            p0 += v2_load(e + (size_t)j * n) * b[j] + v2_load(f + (size_t)j * n) * d[j];
-        v2_store(out + l, (p0 + p1) + (p2 + p3));
+            p0 += solve_v2_load(e + (size_t)j * n) * b[j] + solve_v2_load(f + (size_t)j * n) * d[j];
+        solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
     }
 }
 
@@ -587,23 +622,23 @@ static void lanes_loads(vbi_sim *s, modal_batch *mb)
                          *r3 = mb->it + (size_t)L->dof[3] * nl;
             const double N0 = L->N[0], N1 = L->N[1], N2 = L->N[2], N3 = L->N[3];
             for (int q = 0; q < nl; q += 2) {
-                v2d f = {0, 0};
-                f += v2_load(r0 + q) * N0;
-                f += v2_load(r1 + q) * N1;
-                f += v2_load(r2 + q) * N2;
-                f += v2_load(r3 + q) * N3;
-                const v2d g = v2_load(mb->base + q) + f;
-                v2_store(mb->vs + q, v2_load(mb->vs + q) + g * F0);
-                v2_store(mb->vd + q, v2_load(mb->vd + q) + g * F);
+                solve_v2 f = {0, 0};
+                f += solve_v2_load(r0 + q) * N0;
+                f += solve_v2_load(r1 + q) * N1;
+                f += solve_v2_load(r2 + q) * N2;
+                f += solve_v2_load(r3 + q) * N3;
+                const solve_v2 g = solve_v2_load(mb->base + q) + f;
+                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + g * F0);
+                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + g * F);
             }
         } else {
             for (int q = 0; q < nl; q += 2) {
-                v2d f = {0, 0};
+                solve_v2 f = {0, 0};
                 for (int i = 0; i < L->n; i++)
-                    f += v2_load(mb->it + (size_t)L->dof[i] * nl + q) * L->N[i];
-                const v2d g = v2_load(mb->base + q) + f;
-                v2_store(mb->vs + q, v2_load(mb->vs + q) + g * F0);
-                v2_store(mb->vd + q, v2_load(mb->vd + q) + g * F);
+                    f += solve_v2_load(mb->it + (size_t)L->dof[i] * nl + q) * L->N[i];
+                const solve_v2 g = solve_v2_load(mb->base + q) + f;
+                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + g * F0);
+                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + g * F);
             }
         }
         if (own)
@@ -621,43 +656,33 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
     modal_batch *mb = s->mbatch;
     if (s->sites_changed)
         batch_build(s);
-    const int k = s->k, corr = s->static_correction, loaded = s->n_on > 0;
+    const int k = s->k, loaded = s->n_on > 0;
     if (loaded)
         lanes_loads(s, mb);
     lanes_dot(k, mb->nw, mb->cw, s->qw, mb->w);
     lanes_dot(k, mb->na, mb->ca, s->xdd, mb->a);
     lanes_dot2(k, mb->nd, mb->cd1, s->qd, mb->cd2, s->qa, mb->d);
+    /* each site's response as modal_site_response assembles it: the
+     * fields asked for from 0 (NaN in the others), the load sums stored,
+     * the modal dots added to them */
     for (int i = 0; i < s->n_sites; i++) {
         site *st = &s->sites[i];
-        double dq[4] = {0, 0, 0, 0}, sq[4] = {0, 0, 0, 0};
-        if (loaded)
-            for (int p = 0; p < mb->l_n[i]; p++) {
-                const int l = mb->l_first[i] + p;
-                sq[mb->l_q[l]] = mb->vs[l];
-                if (corr)
-                    dq[mb->l_q[l]] = mb->vd[l];
-            }
-        st->dyn = (vbi_section){dq[0], dq[1], dq[2], dq[3]};
-        st->sta = (vbi_section){sq[0], sq[1], sq[2], sq[3]};
+        st->dyn = mb->dyn0[i];
+        st->sta = mb->sta0[i];
         st->acc = NAN;
         st->step = s->step;
     }
-    for (int l = 0; l < mb->nw && mb->w_site[l] >= 0; l++)
-        s->sites[mb->w_site[l]].dyn.deflection += mb->w[l];
-    for (int l = 0; l < mb->na && mb->a_site[l] >= 0; l++)
-        s->sites[mb->a_site[l]].acc = mb->a[l];
-    for (int l = 0; l < mb->nd && mb->d_site[l] >= 0; l++) {
-        site *st = &s->sites[mb->d_site[l]];
-        if (st->is_support)
-            st->dyn.shear += mb->d[l];
-        else
-            st->dyn.moment += mb->d[l];
-    }
-    for (int i = 0; i < s->n_sites; i++) {
-        site *st = &s->sites[i];
-        solve_section_unasked(&st->dyn, st->fields);
-        solve_section_unasked(&st->sta, st->fields >> 4);
-    }
+    if (loaded)
+        for (int l = 0; l < mb->nl; l++) {
+            *mb->ps[l] = mb->vs[l];
+            *mb->pv[l] = mb->vd[l];
+        }
+    for (int l = 0; l < mb->nw; l++)
+        *mb->pw[l] += mb->w[l];
+    for (int l = 0; l < mb->na; l++)
+        *mb->pa[l] = mb->a[l];
+    for (int l = 0; l < mb->nd; l++)
+        *mb->pd[l] += mb->d[l];
     for (int p = 0; p < n; p++) {
         const site *st = &s->sites[ids[p]];
         dyn[p] = st->dyn;
@@ -683,27 +708,27 @@ static int modal_free_step(vbi_sim *s)
     const double *restrict b2xw = s->b2xw, *restrict bdiag = s->bdiag, *restrict ibw2 = s->ibw2;
     /* finiteness: y - y and acc - acc are 0 for finite values, NaN for an
      * infinity or a NaN, and any NaN makes the sum NaN */
-    v2d chk = {0, 0};
+    solve_v2 chk = {0, 0};
     int j = 0;
     for (; j + 2 <= k; j += 2) {
-        const v2d d = v2_load(x + j), v = v2_load(xd + j), a = v2_load(xdd + j);
-        v2d y = a0 * d + a2 * v + a + v2_load(b2xw + j) * (a1 * d + v);
-        y /= v2_load(bdiag + j);
-        const v2d dx = y - d;
-        const v2d acc = a0 * dx - a2 * v - a;
-        const v2d vel = a1 * dx - v;
-        v2_store(xn + j, d);
-        v2_store(x + j, y);
-        v2_store(xd + j, vel);
-        v2_store(xdd + j, acc);
+        const solve_v2 d = solve_v2_load(x + j), v = solve_v2_load(xd + j), a = solve_v2_load(xdd + j);
+        solve_v2 y = a0 * d + a2 * v + a + solve_v2_load(b2xw + j) * (a1 * d + v);
+        y /= solve_v2_load(bdiag + j);
+        const solve_v2 dx = y - d;
+        const solve_v2 acc = a0 * dx - a2 * v - a;
+        const solve_v2 vel = a1 * dx - v;
+        solve_v2_store(xn + j, d);
+        solve_v2_store(x + j, y);
+        solve_v2_store(xd + j, vel);
+        solve_v2_store(xdd + j, acc);
         chk += (y - y) + (acc - acc);
-        const v2d f = {0, 0}; /* Phi^T F of no load */
-        const v2d fs = f * v2_load(ibw2 + j), w = y - corr * fs;
-        v2_store(phiF + j, f);
-        v2_store(phiFs + j, fs);
-        v2_store(qw + j, w);
-        v2_store(qd + j, w + be * vel);
-        v2_store(qa + j, acc + al * vel - uncorr * f);
+        const solve_v2 f = {0, 0}; /* Phi^T F of no load */
+        const solve_v2 fs = f * solve_v2_load(ibw2 + j), w = y - corr * fs;
+        solve_v2_store(phiF + j, f);
+        solve_v2_store(phiFs + j, fs);
+        solve_v2_store(qw + j, w);
+        solve_v2_store(qd + j, w + be * vel);
+        solve_v2_store(qa + j, acc + al * vel - uncorr * f);
     }
     int finite = chk[0] == 0 && chk[1] == 0;
     for (; j < k; j++) {

@@ -65,10 +65,13 @@ vbi_status solve_contacts_setup(vbi_sim *s, vbi_error *err)
             if (!c->idx || !c->h || !c->dh || !c->z)
                 return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
             if (c->dof >= 0) {
-                /* vehicle part of A0^{-1} r_c: -V^{-1} e_a, constant */
+                /* vehicle part of A0^{-1} r_c: -V^{-1} e_a, constant: z's
+                 * vehicle part for good (the bridges write its bridge part) */
                 double *col = s->Vzinv + (size_t)g * (s->nv > 0 ? s->nv : 1);
                 col[c->dof - s->nb] = 1;
                 LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', s->nv, 1, s->Vchol, s->nv, col, s->nv);
+                for (int q = 0; q < s->nv; q++)
+                    c->z[s->nb + q] = -col[q];
             }
         }
     }
@@ -167,30 +170,30 @@ int solve_contacts_load(vbi_sim *s)
     return na;
 }
 
+/* z's vehicle part is constant (solve_contacts_setup); its bridge part is
+ * zero (calloc) until the bridge is live. bridge_done: the bridge parts are
+ * solved already (bridge_fast_ops.solve_with_columns). */
 void solve_contacts_columns(vbi_sim *s, int bridge_done)
 {
-    const int nvv = s->nv > 0 ? s->nv : 1;
     if (s->bridge_live && !bridge_done)
         s->ops->contact_columns(s);
-    for (int i = 0; i < s->nc; i++) {
-        contact *c = &s->ct[i];
-        if (c->dof < 0)
-            continue;
-        double *z = c->z; /* its bridge part: zero (calloc) until the bridge is live */
-        const double *col = s->Vzinv + (size_t)i * nvv;
-        for (int q = 0; q < s->nv; q++)
-            z[s->nb + q] = -col[q];
-    }
 }
 
 /* Bridge contact-vector dot product with the bridge part of v. */
 static double hdot(const contact *c, const double *h, const double *v)
 {
     double sdot = 0;
-    if (c->idx_identity) /* modal: every coordinate, in order */
-        for (int i = 0; i < c->m; i++)
+    if (c->idx_identity) { /* modal: every coordinate, in order (four a pass) */
+        int i = 0;
+        for (; i + 4 <= c->m; i += 4) {
             sdot += h[i] * v[i];
-    else
+            sdot += h[i + 1] * v[i + 1];
+            sdot += h[i + 2] * v[i + 2];
+            sdot += h[i + 3] * v[i + 3];
+        }
+        for (; i < c->m; i++)
+            sdot += h[i] * v[i];
+    } else
         for (int i = 0; i < c->m; i++)
             sdot += h[i] * v[c->idx[i]];
     return sdot;
@@ -290,6 +293,16 @@ static int capacitance_kept(const vbi_sim *s, int na)
     return 1;
 }
 
+/* x[i] -= z[i] u for i in [lo, n), two at a time (solve_v2). */
+static void axpy_minus(int lo, int n, const double *restrict z, double u, double *restrict x)
+{
+    int i = lo;
+    for (; i + 2 <= n; i += 2)
+        solve_v2_store(x + i, solve_v2_load(x + i) - solve_v2_load(z + i) * u);
+    for (; i < n; i++)
+        x[i] -= z[i] * u;
+}
+
 /* Solve with the active set in s->act[0..na): x = w - Z_S (I + G^T Z_S)^{-1} G^T w,
  * w = y - Z_S beta_S. */
 static vbi_status solve_active(vbi_sim *s, int na, double *x)
@@ -300,9 +313,7 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     double *restrict xr = x;
     for (int p = 0; p < na; p++) {
         const contact *c = &s->ct[s->act[p]];
-        const double *restrict z = c->z, beta = c->beta;
-        for (int i = lo; i < n; i++)
-            xr[i] -= z[i] * beta;
+        axpy_minus(lo, n, c->z, c->beta, xr);
     }
     if (na == 0)
         return VBI_OK;
@@ -324,11 +335,8 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     for (int p = 0; p < na; p++)
         s->capu[p] = gdot(s, &s->ct[s->act[p]], x);
     small_apply(na, s->cap, s->cap_piv, s->cap_lm, s->capu);
-    for (int q = 0; q < na; q++) {
-        const double *restrict z = s->ct[s->act[q]].z, u = s->capu[q];
-        for (int i = lo; i < n; i++)
-            xr[i] -= z[i] * u;
-    }
+    for (int q = 0; q < na; q++)
+        axpy_minus(lo, n, s->ct[s->act[q]].z, s->capu[q], xr);
     return VBI_OK;
 }
 

@@ -82,6 +82,8 @@ static vbi_status setup_vehicles(vbi_sim *s, vbi_error *err)
         nv += s->veh[i]->n_dofs;
         for (int k = 0; k < s->veh[i]->n_dofs; k++)
             s->f_vehicle_max = fmax(s->f_vehicle_max, s->veh[i]->freq_hz[k]);
+        for (int b = 0; b < s->veh[i]->params.n_bodies; b++)
+            s->inertial |= s->veh[i]->params.bodies[b].height > 0 && s->veh[i]->pitch_dof[b] >= 0;
     }
     s->nv = nv;
     return VBI_OK;
@@ -258,6 +260,8 @@ static void prepare_responses(vbi_sim *s)
  * vehicle part fv of a load vector. Nothing for vehicles without heights. */
 static void add_inertial_loads(const vbi_sim *s, double t, double *fv)
 {
+    if (!s->inertial)
+        return;
     for (int i = 0; i < s->n_veh; i++) {
         const vbi_vehicle *v = s->veh[i];
         int any = 0;
@@ -399,8 +403,16 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
         t2[q] = s->a1 * d[q] + v[q];
     }
     /* row by row in a register, each row's terms in column order (bv is
-     * zero here) */
-    for (int qr = 0; qr < nv; qr++) {
+     * zero here), two rows at a time (solve_v2) */
+    int qr = 0;
+    for (; qr + 2 <= nv; qr += 2) {
+        solve_v2 acc = solve_v2_load(bv + qr);
+        for (int qc = 0; qc < nv; qc++)
+            acc += solve_v2_load(Mv + qr + (size_t)qc * nv) * t1[qc] +
+                   solve_v2_load(Cv + qr + (size_t)qc * nv) * t2[qc];
+        solve_v2_store(bv + qr, acc);
+    }
+    for (; qr < nv; qr++) {
         double acc = bv[qr];
         for (int qc = 0; qc < nv; qc++)
             acc += Mv[qr + (size_t)qc * nv] * t1[qc] + Cv[qr + (size_t)qc * nv] * t2[qc];
@@ -421,13 +433,23 @@ static void step_free_solution(vbi_sim *s, int vehicles_on, int with_columns)
         s->ops->solve(s, s->y);
     if (s->nv == 0 || !vehicles_on)
         return;
-    double *yv = s->y + s->nb;
-    memcpy(s->t1, yv, sizeof(double) * (size_t)s->nv);
-    for (int q = 0; q < s->nv; q++) {
+    const int nv = s->nv;
+    double *yv = s->y + s->nb, *t1 = s->t1;
+    memcpy(t1, yv, sizeof(double) * (size_t)nv);
+    /* symmetric: row q = column q; two rows at a time (solve_v2), each
+     * row's terms in column order */
+    int q = 0;
+    for (; q + 2 <= nv; q += 2) {
+        solve_v2 acc = {0, 0};
+        for (int p = 0; p < nv; p++)
+            acc += solve_v2_load(s->Vinv + q + (size_t)p * nv) * t1[p];
+        solve_v2_store(yv + q, acc);
+    }
+    for (; q < nv; q++) {
         double acc = 0;
-        const double *row = s->Vinv + q; /* symmetric: row q = column q */
-        for (int p = 0; p < s->nv; p++)
-            acc += row[(size_t)p * s->nv] * s->t1[p];
+        const double *row = s->Vinv + q;
+        for (int p = 0; p < nv; p++)
+            acc += row[(size_t)p * nv] * t1[p];
         yv[q] = acc;
     }
 }
@@ -446,8 +468,21 @@ static int step_update(vbi_sim *s, int vehicles_on)
     const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
     const double *restrict x = s->x, *restrict xn = s->xn;
     double *restrict xd = s->xd, *restrict xdd = s->xdd;
-    int finite = 1;
-    for (int i = solve_first_live(s); i < s->n; i++) {
+    const int n = s->n;
+    int i = solve_first_live(s);
+    /* two at a time (solve_v2); finiteness: x - x and acc - acc are 0 for
+     * finite values, NaN otherwise, and a NaN makes the sum NaN */
+    solve_v2 chk = {0, 0};
+    for (; i + 2 <= n; i += 2) {
+        const solve_v2 xi = solve_v2_load(x + i), v = solve_v2_load(xd + i);
+        const solve_v2 dx = xi - solve_v2_load(xn + i);
+        const solve_v2 acc = a0 * dx - a2 * v - solve_v2_load(xdd + i);
+        solve_v2_store(xd + i, a1 * dx - v);
+        solve_v2_store(xdd + i, acc);
+        chk += (xi - xi) + (acc - acc);
+    }
+    int finite = chk[0] == 0 && chk[1] == 0;
+    for (; i < n; i++) {
         const double dx = x[i] - xn[i];
         const double acc = a0 * dx - a2 * xd[i] - xdd[i];
         xd[i] = a1 * dx - xd[i];

@@ -10,6 +10,7 @@
 #define VBI_SOLVE_SIM_INTERNAL_H
 
 #include <math.h>
+#include <string.h>
 
 #include "solve/internal.h"
 #include "vbi/sim.h"
@@ -168,6 +169,7 @@ struct vbi_sim {
     int veh_off[VBI_MAX_VEHICLES];
     double *Mv, *Cv, *Kv, *Vchol, *Vinv, *Vzinv; /* Vzinv: nv x n_axle_dofs columns V^{-1} e_a */
     double f_vehicle_max;
+    int inertial; /* a body with a height: add_inertial_loads has work (sim.c) */
     /* contacts */
     int nc;
     contact *ct;
@@ -196,6 +198,22 @@ struct vbi_sim {
     int *on_view, *lost_view, *veh_view;
     double *rhs;          /* FE-sized scratch for site set-up */
 };
+
+/* Two doubles in one SSE2 register (GCC and Clang vector extensions), for
+ * loops over independent quantities (modes, vehicle DOFs, sites) two at a
+ * time: each lane does the scalar expression's operations in its order, so
+ * every value is bitwise the scalar loop's (no reassociation, and -std=c11
+ * contracts nothing into FMAs). */
+typedef double solve_v2 __attribute__((vector_size(16)));
+
+static inline solve_v2 solve_v2_load(const double *p)
+{
+    solve_v2 v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void solve_v2_store(double *p, solve_v2 v) { memcpy(p, &v, sizeof v); }
 
 /* The first coordinate the step must touch: until a wheel reaches the
  * bridge its coordinates (state, loads, free solution, contact columns) are
