@@ -199,11 +199,11 @@ static double hdot(const contact *c, const double *h, const double *v)
     return sdot;
 }
 
-/* g_c^T v for a tyre contact. */
-static double gdot(const vbi_sim *s, const contact *c, const double *v)
+/* g_c^T v for a tyre contact (an empty contact vector's dot product is 0). */
+static inline double gdot(const vbi_sim *s, const contact *c, const double *v)
 {
     const double kh = c->kt + s->a1 * c->ct;
-    double g = kh * (hdot(c, c->h, v) - v[c->dof]);
+    double g = kh * ((c->m ? hdot(c, c->h, v) : 0.0) - v[c->dof]);
     if (c->ct > 0 && c->m)
         g += c->ct * c->velocity * hdot(c, c->dh, v);
     return g;
@@ -294,7 +294,8 @@ static int capacitance_kept(const vbi_sim *s, int na)
 }
 
 /* x[i] -= z[i] u for i in [lo, n), two at a time (solve_v2). */
-static void axpy_minus(int lo, int n, const double *restrict z, double u, double *restrict x)
+static inline void axpy_minus(int lo, int n, const double *restrict z, double u,
+                              double *restrict x)
 {
     int i = lo;
     for (; i + 2 <= n; i += 2)
