@@ -42,22 +42,32 @@ static const double hermite[4][4] = {
 };
 static const double hermite_scale_is_le[4] = {0, 1, 0, 1};
 
+/* Shape function k at xi (vbi_beam_shape), inline so that each call with a
+ * constant k reads its coefficients as constants: the same operations on
+ * the same values as a loop over k. */
+static inline void beam_shape_k(int k, double le, double xi, double N[4], double dN[4],
+                                double d2N[4])
+{
+    const double *c = hermite[k];
+    const double f = hermite_scale_is_le[k] ? le : 1.0;
+    double v = c[0] + xi * (c[1] + xi * (c[2] + xi * c[3]));
+    double d1 = c[1] + xi * (2 * c[2] + xi * 3 * c[3]);
+    double d2 = 2 * c[2] + 6 * c[3] * xi;
+    if (N)
+        N[k] = f * v;
+    if (dN)
+        dN[k] = f * d1 / le;
+    if (d2N)
+        d2N[k] = f * d2 / (le * le);
+}
+
 void vbi_beam_shape(double le, double s, double N[4], double dN[4], double d2N[4])
 {
     const double xi = s / le;
-    for (int k = 0; k < 4; k++) {
-        const double *c = hermite[k];
-        const double f = hermite_scale_is_le[k] ? le : 1.0;
-        double v = c[0] + xi * (c[1] + xi * (c[2] + xi * c[3]));
-        double d1 = c[1] + xi * (2 * c[2] + xi * 3 * c[3]);
-        double d2 = 2 * c[2] + 6 * c[3] * xi;
-        if (N)
-            N[k] = f * v;
-        if (dN)
-            dN[k] = f * d1 / le;
-        if (d2N)
-            d2N[k] = f * d2 / (le * le);
-    }
+    beam_shape_k(0, le, xi, N, dN, d2N);
+    beam_shape_k(1, le, xi, N, dN, d2N);
+    beam_shape_k(2, le, xi, N, dN, d2N);
+    beam_shape_k(3, le, xi, N, dN, d2N);
 }
 
 /* int_0^s N_k(t) dt and int_0^s (s - t) N_k(t) dt for all k, exactly:

@@ -98,6 +98,18 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
 {
     const vbi_locator *L = &c->loc;
     const int k = s->k;
+    double *restrict h = c->h, *restrict dh = c->dh;
+    if ((L->dofs[0] | L->dofs[1] | L->dofs[2] | L->dofs[3]) >= 0) {
+        /* an interior element (four free DOFs, the common case): as below */
+        const double *r0 = s->phiT + (size_t)L->dofs[0] * k, *r1 = s->phiT + (size_t)L->dofs[1] * k,
+                     *r2 = s->phiT + (size_t)L->dofs[2] * k, *r3 = s->phiT + (size_t)L->dofs[3] * k;
+        sum4_modes(k, L->N, r0, r1, r2, r3, h);
+        if (c->ct > 0)
+            sum4_modes(k, L->dN, r0, r1, r2, r3, dh);
+        c->m = k;
+        c->idx_identity = 1;
+        return;
+    }
     /* the element's free DOFs: their rows of the modes (k in a row, phiT)
      * and Hermite values; a restrained DOF adds nothing */
     const double *row[4];
@@ -110,8 +122,7 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
             dN[nf++] = L->dN[i];
         }
     /* per mode the sum from 0 over the DOFs in DOF order, written out for
-     * an interior element (four free DOFs) */
-    double *restrict h = c->h, *restrict dh = c->dh;
+     * four free DOFs */
     if (nf == 4) {
         const double *restrict r0 = row[0], *restrict r1 = row[1], *restrict r2 = row[2],
                                *restrict r3 = row[3];
