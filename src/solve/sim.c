@@ -506,16 +506,22 @@ static vbi_status diverged(const vbi_sim *s, double t, vbi_error *err)
  * acceleration), no contact is located, loaded or active. */
 static vbi_status step_free_vibration(vbi_sim *s, double t, vbi_error *err)
 {
-    for (int q = s->nb; q < s->n; q++) {
-        s->xn[q] = s->x[q];
-        s->xd[q] = 0;
-        s->xdd[q] = 0;
-    }
+    /* the vehicles' freeze, the contacts' release and the views they give
+     * do the same every step of the free vibration: once, at its first */
+    const int first = s->step == s->n_exit + 1;
+    if (first)
+        for (int q = s->nb; q < s->n; q++) {
+            s->xn[q] = s->x[q];
+            s->xd[q] = 0;
+            s->xdd[q] = 0;
+        }
     s->trial_valid = 0;
     if (!s->fast->free_step(s))
         return diverged(s, t, err);
-    solve_contacts_forces(s, 0);
-    prepare_loads(s); /* no wheel on the bridge: the kernel made the response vectors */
+    if (first) {
+        solve_contacts_forces(s, 0);
+        prepare_loads(s); /* no wheel on the bridge: the kernel made the response vectors */
+    }
     return VBI_OK;
 }
 
