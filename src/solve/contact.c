@@ -235,8 +235,28 @@ static void swap_rows(int n, double *A, int k, int p)
     }
 }
 
+/* small_factor's steps for n = 2 (two wheels, the common case), written out. */
+static int small_factor2(double *A, int *piv, double *lm)
+{
+    const int p = fabs(A[1]) > fabs(A[0]) ? 1 : 0;
+    if (!(fabs(A[p]) > 0))
+        return -1;
+    piv[0] = p;
+    if (p != 0)
+        swap_rows(2, A, 0, 1);
+    const double l = A[1] / A[0];
+    A[3] -= l * A[2];
+    lm[1] = l;
+    if (!(fabs(A[3]) > 0))
+        return -1;
+    piv[1] = 1;
+    return 0;
+}
+
 static int small_factor(int n, double *A, int *piv, double *lm)
 {
+    if (n == 2)
+        return small_factor2(A, piv, lm);
     for (int k = 0; k < n; k++) {
         int p = k;
         for (int i = k + 1; i < n; i++)
@@ -259,6 +279,19 @@ static int small_factor(int n, double *A, int *piv, double *lm)
 
 static void small_apply(int n, const double *A, const int *piv, const double *lm, double *b)
 {
+    if (n == 2) { /* the steps below for two wheels, written out (piv[1] is 1) */
+        if (piv[0] != 0) {
+            const double t = b[0];
+            b[0] = b[1];
+            b[1] = t;
+        }
+        b[1] -= lm[1] * b[0];
+        b[1] = b[1] / A[3];
+        double t = b[0];
+        t -= A[2] * b[1];
+        b[0] = t / A[0];
+        return;
+    }
     for (int k = 0; k < n; k++) {
         if (piv[k] != k) {
             const double t = b[k];
@@ -304,17 +337,35 @@ static inline void axpy_minus(int lo, int n, const double *restrict z, double u,
         x[i] -= z[i] * u;
 }
 
+/* x[i] = (y[i] - z[i] u) - w[i] v for i in [lo, n) (y may be x): two
+ * axpy_minus in one pass, each element's operations in their order. */
+static inline void axpy2_minus(int lo, int n, const double *y, const double *z, double u,
+                               const double *w, double v, double *x)
+{
+    int i = lo;
+    for (; i + 2 <= n; i += 2)
+        solve_v2_store(x + i, (solve_v2_load(y + i) - solve_v2_load(z + i) * u) -
+                                  solve_v2_load(w + i) * v);
+    for (; i < n; i++)
+        x[i] = (y[i] - z[i] * u) - w[i] * v;
+}
+
 /* Solve with the active set in s->act[0..na): x = w - Z_S (I + G^T Z_S)^{-1} G^T w,
  * w = y - Z_S beta_S. */
 static vbi_status solve_active(vbi_sim *s, int na, double *x)
 {
     const int n = s->n, lo = solve_first_live(s);
-    memcpy(x + lo, s->y + lo, sizeof(double) * (size_t)(n - lo));
     /* restrict: the columns never overlap the state, so the loops vectorise */
     double *restrict xr = x;
-    for (int p = 0; p < na; p++) {
-        const contact *c = &s->ct[s->act[p]];
-        axpy_minus(lo, n, c->z, c->beta, xr);
+    if (na == 2) /* the copy and both corrections in one pass, in the order below */
+        axpy2_minus(lo, n, s->y, s->ct[s->act[0]].z, s->ct[s->act[0]].beta,
+                    s->ct[s->act[1]].z, s->ct[s->act[1]].beta, xr);
+    else {
+        memcpy(x + lo, s->y + lo, sizeof(double) * (size_t)(n - lo));
+        for (int p = 0; p < na; p++) {
+            const contact *c = &s->ct[s->act[p]];
+            axpy_minus(lo, n, c->z, c->beta, xr);
+        }
     }
     if (na == 0)
         return VBI_OK;
@@ -336,8 +387,12 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     for (int p = 0; p < na; p++)
         s->capu[p] = gdot(s, &s->ct[s->act[p]], x);
     small_apply(na, s->cap, s->cap_piv, s->cap_lm, s->capu);
-    for (int q = 0; q < na; q++)
-        axpy_minus(lo, n, s->ct[s->act[q]].z, s->capu[q], xr);
+    if (na == 2)
+        axpy2_minus(lo, n, xr, s->ct[s->act[0]].z, s->capu[0], s->ct[s->act[1]].z, s->capu[1],
+                    xr);
+    else
+        for (int q = 0; q < na; q++)
+            axpy_minus(lo, n, s->ct[s->act[q]].z, s->capu[q], xr);
     return VBI_OK;
 }
 
