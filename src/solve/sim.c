@@ -234,12 +234,19 @@ static void prepare_loads(vbi_sim *s)
         s->loads[n_on].N[0] = s->sloads[n_on].N[0] = ci->loc.N[0];
         s->loads[n_on].N[1] = s->sloads[n_on].N[1] = ci->loc.N[1];
         load_dofs *ld = &s->ldofs[n_on];
-        ld->n = 0;
-        for (int k = 0; k < 4; k++)
-            if (ci->loc.dofs[k] >= 0) {
-                ld->dof[ld->n] = ci->loc.dofs[k];
-                ld->N[ld->n++] = ci->loc.N[k];
-            }
+        const int *dofs = ci->loc.dofs;
+        if ((dofs[0] | dofs[1] | dofs[2] | dofs[3]) >= 0) { /* four free DOFs: all of them */
+            ld->n = 4;
+            memcpy(ld->dof, dofs, sizeof ld->dof);
+            memcpy(ld->N, ci->loc.N, sizeof ld->N);
+        } else {
+            ld->n = 0;
+            for (int k = 0; k < 4; k++)
+                if (dofs[k] >= 0) {
+                    ld->dof[ld->n] = dofs[k];
+                    ld->N[ld->n++] = ci->loc.N[k];
+                }
+        }
         n_on++;
     }
     s->n_on = n_on;
