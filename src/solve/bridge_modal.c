@@ -244,6 +244,7 @@ typedef struct modal_batch {
     int cap;             /* sites the storage is for */
     int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
                             moment or shear, load sums */
+    int wa;              /* the acceleration lanes are the deflection lanes */
     int *l_first, *l_n;  /* per site: its first load lane and their number */
     int *l_q;            /* per load lane: its field (deflection..shear), -1 padding */
     double *cw, *ca;     /* k x nw, k x na: the sites' N rows, lane-minor */
@@ -318,11 +319,13 @@ static int site_load_fields(const vbi_sim *s, const site *st)
     return ((st->fields >> 4) | (s->static_correction ? st->fields : 0)) & 15;
 }
 
-/* Lane l of a k-row group: row j of its coefficients at c[j * n + l]. */
-static void batch_lane(int k, int n, double *c, int l, const double *row)
+/* Lane l of a k-row group, lanes in pairs: row j of lane l at
+ * c[(l / 2) 2k + 2j + l % 2], so a pair's rows are one run of 2k. */
+static void batch_lane(int k, double *c, int l, const double *row)
 {
+    double *cl = c + (size_t)(l / 2) * 2 * k + (l & 1);
     for (int j = 0; j < k; j++)
-        c[(size_t)j * n + l] = row ? row[j] : 0.0;
+        cl[2 * j] = row ? row[j] : 0.0;
 }
 
 /* A section with 0 in the fields asked for (bits 0..3 of f) and NaN in the others. */
@@ -347,19 +350,26 @@ static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
     }
     mb->nw = nw + (nw & 1);
     mb->na = na + (na & 1);
+    /* the deflection and acceleration lanes are the same sites' N rows
+     * when every site asks for both or neither */
+    mb->wa = 1;
+    for (int i = 0; i < ns; i++) {
+        const int f = s->sites[i].fields;
+        mb->wa &= !(f & VBI_SECTION_DEFLECTION) == !(f & VBI_SECTION_ACCELERATION);
+    }
     mb->nd = nd + (nd & 1);
     for (int l = 0; l < mb->nw; l++) {
         mb->pw[l] = &mb->spare;
-        batch_lane(k, mb->nw, mb->cw, l, NULL);
+        batch_lane(k, mb->cw, l, NULL);
     }
     for (int l = 0; l < mb->na; l++) {
         mb->pa[l] = &mb->spare;
-        batch_lane(k, mb->na, mb->ca, l, NULL);
+        batch_lane(k, mb->ca, l, NULL);
     }
     for (int l = 0; l < mb->nd; l++) {
         mb->pd[l] = &mb->spare;
-        batch_lane(k, mb->nd, mb->cd1, l, NULL);
-        batch_lane(k, mb->nd, mb->cd2, l, NULL);
+        batch_lane(k, mb->cd1, l, NULL);
+        batch_lane(k, mb->cd2, l, NULL);
     }
     nw = na = nd = 0;
     for (int i = 0; i < ns; i++) {
@@ -369,16 +379,16 @@ static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
                      *r2 = rn + (st->is_support ? 4 : 2) * k;
         if (f & VBI_SECTION_DEFLECTION) {
             mb->pw[nw] = &st->dyn.deflection;
-            batch_lane(k, mb->nw, mb->cw, nw++, rn);
+            batch_lane(k, mb->cw, nw++, rn);
         }
         if (f & VBI_SECTION_ACCELERATION) {
             mb->pa[na] = &st->acc;
-            batch_lane(k, mb->na, mb->ca, na++, rn);
+            batch_lane(k, mb->ca, na++, rn);
         }
         if (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) {
             mb->pd[nd] = st->is_support ? &st->dyn.shear : &st->dyn.moment;
-            batch_lane(k, mb->nd, mb->cd1, nd, r1);
-            batch_lane(k, mb->nd, mb->cd2, nd++, r2);
+            batch_lane(k, mb->cd1, nd, r1);
+            batch_lane(k, mb->cd2, nd++, r2);
         }
     }
 }
@@ -558,24 +568,55 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
     solve_section_unasked(sta, f >> 4);
 }
 
-/* out[l] = sum_j c[j n + l] b[j] for the n lanes, two at a time, each lane
- * summed as dot2_k(k, row, b, NULL, NULL) sums it (four partial sums over
- * j mod 4, the tail into the first, then (p0 + p1) + (p2 + p3)). */
+/* out[l] = sum_j c_l[j] b[j] for the n lanes (batch_lane's layout), two
+ * at a time, each lane summed as dot2_k(k, row, b, NULL, NULL) sums it
+ * (four partial sums over j mod 4, the tail into the first, then
+ * (p0 + p1) + (p2 + p3)). */
 static void lanes_dot(int k, int n, const double *c, const double *b, double *out)
 {
     for (int l = 0; l < n; l += 2) {
-        const double *cl = c + l;
+        const double *cl = c + (size_t)l * k;
         solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
         int j = 0;
-        for (; j + 4 <= k; j += 4) {
-            p0 += solve_v2_load(cl + (size_t)j * n) * b[j];
-            p1 += solve_v2_load(cl + (size_t)(j + 1) * n) * b[j + 1];
-            p2 += solve_v2_load(cl + (size_t)(j + 2) * n) * b[j + 2];
-            p3 += solve_v2_load(cl + (size_t)(j + 3) * n) * b[j + 3];
+        for (; j + 4 <= k; j += 4, cl += 8) {
+            p0 += solve_v2_load(cl) * b[j];
+            p1 += solve_v2_load(cl + 2) * b[j + 1];
+            p2 += solve_v2_load(cl + 4) * b[j + 2];
+            p3 += solve_v2_load(cl + 6) * b[j + 3];
         }
-        for (; j < k; j++)
-            p0 += solve_v2_load(cl + (size_t)j * n) * b[j];
+        for (; j < k; j++, cl += 2)
+            p0 += solve_v2_load(cl) * b[j];
         solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
+    }
+}
+
+/* lanes_dot of the same lanes with b and with d at once (one pass over c). */
+static void lanes_dot_pair(int k, int n, const double *c, const double *b, const double *d,
+                           double *outb, double *outd)
+{
+    for (int l = 0; l < n; l += 2) {
+        const double *cl = c + (size_t)l * k;
+        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0, q0 = p0, q1 = p0, q2 = p0, q3 = p0;
+        int j = 0;
+        for (; j + 4 <= k; j += 4, cl += 8) {
+            const solve_v2 c0 = solve_v2_load(cl), c1 = solve_v2_load(cl + 2),
+                           c2 = solve_v2_load(cl + 4), c3 = solve_v2_load(cl + 6);
+            p0 += c0 * b[j];
+            p1 += c1 * b[j + 1];
+            p2 += c2 * b[j + 2];
+            p3 += c3 * b[j + 3];
+            q0 += c0 * d[j];
+            q1 += c1 * d[j + 1];
+            q2 += c2 * d[j + 2];
+            q3 += c3 * d[j + 3];
+        }
+        for (; j < k; j++, cl += 2) {
+            const solve_v2 c0 = solve_v2_load(cl);
+            p0 += c0 * b[j];
+            q0 += c0 * d[j];
+        }
+        solve_v2_store(outb + l, (p0 + p1) + (p2 + p3));
+        solve_v2_store(outd + l, (q0 + q1) + (q2 + q3));
     }
 }
 
@@ -584,18 +625,17 @@ static void lanes_dot2(int k, int n, const double *c1, const double *b, const do
                        const double *d, double *out)
 {
     for (int l = 0; l < n; l += 2) {
-        const double *e = c1 + l, *f = c2 + l;
+        const double *e = c1 + (size_t)l * k, *f = c2 + (size_t)l * k;
         solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
         int j = 0;
-        for (; j + 4 <= k; j += 4) {
-            const size_t o = (size_t)j * n;
-            p0 += solve_v2_load(e + o) * b[j] + solve_v2_load(f + o) * d[j];
-            p1 += solve_v2_load(e + o + n) * b[j + 1] + solve_v2_load(f + o + n) * d[j + 1];
-            p2 += solve_v2_load(e + o + 2 * n) * b[j + 2] + solve_v2_load(f + o + 2 * n) * d[j + 2];
-            p3 += solve_v2_load(e + o + 3 * n) * b[j + 3] + solve_v2_load(f + o + 3 * n) * d[j + 3];
+        for (; j + 4 <= k; j += 4, e += 8, f += 8) {
+            p0 += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
+            p1 += solve_v2_load(e + 2) * b[j + 1] + solve_v2_load(f + 2) * d[j + 1];
+            p2 += solve_v2_load(e + 4) * b[j + 2] + solve_v2_load(f + 4) * d[j + 2];
+            p3 += solve_v2_load(e + 6) * b[j + 3] + solve_v2_load(f + 6) * d[j + 3];
         }
-        for (; j < k; j++)
-            p0 += solve_v2_load(e + (size_t)j * n) * b[j] + solve_v2_load(f + (size_t)j * n) * d[j];
+        for (; j < k; j++, e += 2, f += 2)
+            p0 += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
         solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
     }
 }
@@ -670,8 +710,12 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
     const int k = s->k, loaded = s->n_on > 0;
     if (loaded)
         lanes_loads(s, mb);
-    lanes_dot(k, mb->nw, mb->cw, s->qw, mb->w);
-    lanes_dot(k, mb->na, mb->ca, s->xdd, mb->a);
+    if (mb->wa)
+        lanes_dot_pair(k, mb->nw, mb->cw, s->qw, s->xdd, mb->w, mb->a);
+    else {
+        lanes_dot(k, mb->nw, mb->cw, s->qw, mb->w);
+        lanes_dot(k, mb->na, mb->ca, s->xdd, mb->a);
+    }
     lanes_dot2(k, mb->nd, mb->cd1, s->qd, mb->cd2, s->qa, mb->d);
     /* each site's response as modal_site_response assembles it: the
      * fields asked for from 0 (NaN in the others), the load sums stored,
