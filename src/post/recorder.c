@@ -261,10 +261,14 @@ static void observe_contacts(vbi_recorder *rec, const vbi_step_view *v)
  * for sign 1 (SPEC §2: never across signs). */
 static void track_signs(double *m, double v)
 {
-    if (v > 0)
-        m[0] = peak_max(m[0], v);
-    else if (v < 0)
-        m[1] = peak_max(m[1], -v);
+    /* v is no NaN in either branch: peak_max without its NaN test */
+    if (v > 0) {
+        if (!(m[0] > v))
+            m[0] = v;
+    } else if (v < 0) {
+        if (!(m[1] > -v))
+            m[1] = -v;
+    }
 }
 
 static void track_point(vbi_recorder *rec, tracker *T, const vbi_section *dyn,

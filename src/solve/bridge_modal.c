@@ -204,6 +204,35 @@ static void modal_prepare_responses(vbi_sim *s)
                      *restrict qd = s->qd, *restrict qa = s->qa;
     const double *restrict x = s->x, *restrict xd = s->xd, *restrict xdd = s->xdd,
                            *restrict ibw2 = s->ibw2;
+    const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
+    const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
+    if (s->n_on == 2) {
+        /* two wheels on the bridge (the common case): the sums below and
+         * the shared vectors in one pass, each element's operations in
+         * their order (phiF from 0, the wheels in order) */
+        const contact *c0 = &s->ct[s->on[0]], *c1 = &s->ct[s->on[1]];
+        const double *restrict h0 = c0->h, *restrict h1 = c1->h, F0 = c0->force, F1 = c1->force;
+        const solve_v2 zero = {0, 0};
+        int j = 0;
+        for (; j + 2 <= k; j += 2) {
+            const solve_v2 f = (zero - solve_v2_load(h0 + j) * F0) - solve_v2_load(h1 + j) * F1;
+            const solve_v2 fs = f * solve_v2_load(ibw2 + j), v = solve_v2_load(xd + j);
+            const solve_v2 w = solve_v2_load(x + j) - corr * fs;
+            solve_v2_store(phiF + j, f);
+            solve_v2_store(phiFs + j, fs);
+            solve_v2_store(qw + j, w);
+            solve_v2_store(qd + j, w + be * v);
+            solve_v2_store(qa + j, solve_v2_load(xdd + j) + al * v - uncorr * f);
+        }
+        for (; j < k; j++) {
+            phiF[j] = (0.0 - h0[j] * F0) - h1[j] * F1;
+            phiFs[j] = phiF[j] * ibw2[j];
+            qw[j] = x[j] - corr * phiFs[j];
+            qd[j] = qw[j] + be * xd[j];
+            qa[j] = xdd[j] + al * xd[j] - uncorr * phiF[j];
+        }
+        return;
+    }
     memset(phiF, 0, sizeof(double) * (size_t)k);
     for (int l = 0; l < s->n_on; l++) {
         const contact *ci = &s->ct[s->on[l]];
@@ -214,8 +243,6 @@ static void modal_prepare_responses(vbi_sim *s)
         for (; j < k; j++)
             phiF[j] -= h[j] * F;
     }
-    const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
-    const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
     int j = 0;
     for (; j + 2 <= k; j += 2) {
         const solve_v2 f = solve_v2_load(phiF + j), fs = f * solve_v2_load(ibw2 + j), v = solve_v2_load(xd + j);

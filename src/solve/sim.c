@@ -405,9 +405,16 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
     double *restrict bv = s->b0 + s->nb, *restrict t1 = s->t1, *restrict t2 = s->t2;
     const double *d = s->xn + s->nb, *v = s->xd + s->nb, *a = s->xdd + s->nb;
     const double *restrict Mv = s->Mv, *restrict Cv = s->Cv;
-    for (int q = 0; q < nv; q++) {
-        t1[q] = s->a0 * d[q] + s->a2 * v[q] + a[q];
-        t2[q] = s->a1 * d[q] + v[q];
+    const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
+    int q = 0;
+    for (; q + 2 <= nv; q += 2) { /* two at a time (solve_v2) */
+        const solve_v2 dq = solve_v2_load(d + q), vq = solve_v2_load(v + q);
+        solve_v2_store(t1 + q, a0 * dq + a2 * vq + solve_v2_load(a + q));
+        solve_v2_store(t2 + q, a1 * dq + vq);
+    }
+    for (; q < nv; q++) {
+        t1[q] = a0 * d[q] + a2 * v[q] + a[q];
+        t2[q] = a1 * d[q] + v[q];
     }
     /* row by row in a register, each row's terms in column order (bv is
      * zero here), two rows at a time (solve_v2) */
