@@ -189,14 +189,6 @@ typedef struct scan_run {
 
 static int idle_meanwhile(const scan_run *r) { return r->foreign <= FOREIGN_MAX * r->c.wall; }
 
-/* Both vCPUs at the session's fast level before and after (bench.h), and
- * no other process taking more than FOREIGN_MAX of a CPU meanwhile: a
- * decision on the calibration alone, never on the scan's own time. */
-static int run_counts(const scan_run *r, double t_ref)
-{
-    return bench_speed_level(r->probe, 4, t_ref) && idle_meanwhile(r);
-}
-
 /* All four probes at one level, fast or slow. */
 static int one_level(const double *p, double t_ref)
 {
@@ -204,6 +196,17 @@ static int one_level(const double *p, double t_ref)
     for (int i = 0; i < 4; i++)
         fast += bench_speed_level(&p[i], 1, t_ref);
     return fast == 0 || fast == 4;
+}
+
+/* 0 if both vCPUs were at the session's fast level before and after
+ * (bench.h), 1 if both were at the slow one, and no other process took
+ * more than FOREIGN_MAX of a CPU meanwhile; else -1. A decision on the
+ * calibration alone, never on the scan's own time. */
+static int run_level(const scan_run *r, double t_ref)
+{
+    if (!idle_meanwhile(r) || !one_level(r->probe, t_ref))
+        return -1;
+    return bench_speed_level(r->probe, 4, t_ref) ? 0 : 1;
 }
 
 /* s0 + s1: each vCPU's speed relative to the fast level, from the mean of
@@ -233,11 +236,13 @@ static void probe_both(double *p)
  *   raw:       min over every 1-thread run / min over every 2-thread run;
  *   gated:     the same over the runs with both vCPUs at the session's fast
  *              level before and after and the machine otherwise idle
- *              (run_counts; decided from the calibration alone, the scan
+ *              (run_level; decided from the calibration alone, the scan
  *              times are not looked at), so that both threads ran at the
  *              speed the 1-thread run had; and beside it the control's
  *              gated min: T1 / T_split is the machine's ceiling for two
- *              halves, T_split / T2 what our threading keeps of it;
+ *              halves, T_split / T2 what our threading keeps of it; then
+ *              the same over the runs with both vCPUs at the slow level
+ *              throughout (as fair a comparison, at 0.55x);
  *   corrected: for every 2-thread run on an otherwise idle machine,
  *              2 W / (T2 (s0 + s1)), where s_i = t_ref / (vCPU i's mean
  *              probe) is the vCPU's speed relative to the fast level and W
@@ -246,10 +251,12 @@ static void probe_both(double *p)
  *              2 W / (s0 + s1) is what two perfectly parallel threads
  *              would take, so this is the speed-up with the host's levels
  *              taken out (its median and best over the runs).
- * The figure: line is the gated one: it is a plain measurement (a ratio of
- * two measured times, no model), of runs where the host gave both threads
- * the 1-thread run's speed, which is what "two threads >= 1.9x" asks of our
- * code; the raw one is printed beside it. Rounds: at least 15, then until 5
+ * The figure: line is the gated one at the fast level: it is a plain
+ * measurement (a ratio of two measured times, no model), of runs where the
+ * host gave both threads the speed the 1-thread runs had, which is what
+ * "two threads >= 1.9x" asks of our code; the raw one is printed beside
+ * it, and when no run of either kind was at the fast level on an idle
+ * machine the figure is nan (not met) rather than a number of the host's. Rounds: at least 15, then until 5
  * runs of each kind count (by the running least probe), at most 40. Each
  * run's numbers are printed (VBI_BENCH_RUNS=0 leaves them out). */
 static void scan_pairs(const char *cli)
@@ -286,24 +293,29 @@ static void scan_pairs(const char *cli)
         }
         int counted[K_N] = {0, 0, 0};
         for (int i = 0; i < n; i++)
-            counted[runs[i].kind] += run_counts(&runs[i], t_ref);
+            counted[runs[i].kind] += run_level(&runs[i], t_ref) == 0;
         if (rounds >= MIN_ROUNDS && counted[K_ONE] >= WANT && counted[K_TWO] >= WANT)
             break;
     }
-    /* everything below uses the final t_ref */
-    double all[K_N], gated[K_N], gated_cpu[K_N], w = INFINITY;
-    int m[K_N];
+    /* everything below uses the final t_ref; level 0: all four probes
+     * fast, 1: all four slow (run_level) */
+    double all[K_N], gated[2][K_N], gated_cpu[2][K_N], w = INFINITY;
+    int m[2][K_N];
     for (int k = 0; k < K_N; k++) {
-        all[k] = gated[k] = gated_cpu[k] = INFINITY;
-        m[k] = 0;
+        all[k] = INFINITY;
+        for (int l = 0; l < 2; l++) {
+            gated[l][k] = gated_cpu[l][k] = INFINITY;
+            m[l][k] = 0;
+        }
     }
     for (int i = 0; i < n; i++) {
         const scan_run *r = &runs[i];
+        const int l = run_level(r, t_ref);
         all[r->kind] = fmin(all[r->kind], r->c.wall);
-        if (run_counts(r, t_ref)) {
-            gated[r->kind] = fmin(gated[r->kind], r->c.wall);
-            gated_cpu[r->kind] = fmin(gated_cpu[r->kind], r->c.cpu);
-            m[r->kind]++;
+        if (l >= 0) {
+            gated[l][r->kind] = fmin(gated[l][r->kind], r->c.wall);
+            gated_cpu[l][r->kind] = fmin(gated_cpu[l][r->kind], r->c.cpu);
+            m[l][r->kind]++;
         }
         if (r->kind == K_ONE && idle_meanwhile(r) && one_level(r->probe, t_ref))
             w = fmin(w, r->c.wall * 0.5 * speed_sum(r, t_ref));
@@ -312,16 +324,17 @@ static void scan_pairs(const char *cli)
     int nc = 0;
     if (verbose)
         printf("  every run: threads, wall and CPU ms, probes (cpu0 cpu1 before, after) / t_ref, "
-               "others' CPU ms, counts\n");
+               "others' CPU ms, level (when idle)\n");
     for (int i = 0; i < n; i++) {
         const scan_run *r = &runs[i];
         if (r->kind == K_TWO && isfinite(w) && idle_meanwhile(r))
             corr[nc++] = 2 * w / (r->c.wall * speed_sum(r, t_ref));
+        const int l = run_level(r, t_ref);
         if (verbose)
             printf("    %-5s %8.1f %8.1f   %.2f %.2f  %.2f %.2f  %6.0f  %s\n", kind_name[r->kind],
                    1e3 * r->c.wall, 1e3 * r->c.cpu, r->probe[0] / t_ref, r->probe[1] / t_ref,
                    r->probe[2] / t_ref, r->probe[3] / t_ref, 1e3 * r->foreign,
-                   run_counts(r, t_ref) ? "yes" : "no");
+                   !idle_meanwhile(r) ? "busy" : l == 0 ? "fast" : l == 1 ? "slow" : "mixed");
     }
     double best = nc ? corr[0] : NAN;
     for (int i = 1; i < nc; i++)
@@ -333,22 +346,25 @@ static void scan_pairs(const char *cli)
     printf("  raw:       --threads 1 min %7.1f ms, --threads 2 min %7.1f ms: ratio of the minima "
            "%.3f\n",
            1e3 * all[K_ONE], 1e3 * all[K_TWO], all[K_ONE] / all[K_TWO]);
-    printf("  gated:     %d, %d and %d runs (1, 2 threads, split) with both vCPUs at the fast level "
-           "and the machine idle:\n"
-           "             min %.1f, %.1f and %.1f ms; speed-up %.3f; ceiling T1 / T_split %.3f, "
-           "T_split / T2 %.3f;\n"
-           "             least CPU time %.1f, %.1f and %.1f ms\n",
-           m[K_ONE], m[K_TWO], m[K_SPLIT], 1e3 * gated[K_ONE], 1e3 * gated[K_TWO],
-           1e3 * gated[K_SPLIT], gated[K_ONE] / gated[K_TWO], gated[K_ONE] / gated[K_SPLIT],
-           gated[K_SPLIT] / gated[K_TWO], 1e3 * gated_cpu[K_ONE], 1e3 * gated_cpu[K_TWO],
-           1e3 * gated_cpu[K_SPLIT]);
+    for (int l = 0; l < 2; l++)
+        printf("  gated %s: %d, %d and %d runs (1, 2 threads, split) with both vCPUs at the %s "
+               "level and the machine idle:\n"
+               "             min %.1f, %.1f and %.1f ms; speed-up %.3f; ceiling T1 / T_split "
+               "%.3f, T_split / T2 %.3f;\n"
+               "             least CPU time %.1f, %.1f and %.1f ms\n",
+               l ? "slow" : "fast", m[l][K_ONE], m[l][K_TWO], m[l][K_SPLIT], l ? "slow" : "fast",
+               1e3 * gated[l][K_ONE], 1e3 * gated[l][K_TWO], 1e3 * gated[l][K_SPLIT],
+               gated[l][K_ONE] / gated[l][K_TWO], gated[l][K_ONE] / gated[l][K_SPLIT],
+               gated[l][K_SPLIT] / gated[l][K_TWO], 1e3 * gated_cpu[l][K_ONE],
+               1e3 * gated_cpu[l][K_TWO], 1e3 * gated_cpu[l][K_SPLIT]);
     printf("  corrected: W = %.1f ms; 2 W / (T2 (s0 + s1)) median %.3f, best %.3f over %d "
            "2-thread runs\n",
            1e3 * w, med, best, nc);
     printf("  load average after: %.2f\n", bench_load());
     /* the gated ratio: see above for why this one */
     bench_figure("scan121_two_thread_speedup",
-                 m[K_ONE] > 0 && m[K_TWO] > 0 ? gated[K_ONE] / gated[K_TWO] : NAN, "x", ">=", 1.9);
+                 m[0][K_ONE] > 0 && m[0][K_TWO] > 0 ? gated[0][K_ONE] / gated[0][K_TWO] : NAN, "x",
+                 ">=", 1.9);
 }
 
 /* bench_process [scan]: every figure, or goal 5's alone. */
