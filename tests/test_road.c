@@ -4,7 +4,6 @@
  * profiles, every input error and every failed allocation of
  * vbi_road_create.
  */
-#include <fftw3.h>
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -267,46 +266,59 @@ static void test_fft_equals_direct_sum(void)
     free(ph);
 }
 
-/* vbi_road_c2r (FFTW's HC2R on the halfcomplex packing of Y) against FFTW's
- * c2r (another of FFTW's algorithms: a check of the packing and of the
- * conventions), on lengths with radices 2, 4, 3, 5, 7, primes above 7 (11,
- * 13, 61, 67), n = 2 and the seed case's 16464 = 2^4 3 7^3;
- * Hermitian spectra with nonzero imaginary parts at 0 and n/2 (which both
- * ignore). Tolerance: both are sums of n terms by different orders of
- * operations, round-off about eps log2(n) sum|Y|; 1e-14 sum|Y| is that with
- * a margin, and orders below any wrong twiddle, sign or index (which gives
- * errors of order sum|Y|). Bad lengths are refused. */
-static void test_c2r_against_fftw(void)
+/* vbi_road_c2r (FFTW's c2r) against the definition summed directly,
+ *   out[j] = Re Y_0 + 2 sum_{k=1}^{n/2-1} (Re Y_k cos t_jk - Im Y_k sin t_jk)
+ *            + Re Y_{n/2} (-1)^j,  t_jk = 2 pi (j k mod n) / n,
+ * with cos and sin from a table of the n angles 2 pi m / n (each to within
+ * an ulp; j k reduced mod n exactly in integers), on lengths with radices
+ * 2, 4, 3, 5, 7, primes above 7 (11, 13, 61, 67), n = 2, 16384 (the seed
+ * case's) and 16464 = 2^4 3 7^3; Hermitian spectra with nonzero imaginary
+ * parts at 0 and n/2, which must be ignored. Tolerance: both add n terms
+ * of size <= |Y_k| in different orders, round-off about eps sum|Y| with
+ * random-walk growth (measured here: at most 1.0 eps sum|Y|, at n = 16384;
+ * the table's angles add an ulp per term); 1e-14 sum|Y| is 45 eps, a margin
+ * of 20 over that and 14 orders below any wrong twiddle, sign, index or
+ * scaling (errors of order sum|Y|). Y is c2r's scratch (overwritten), so
+ * the sum reads a copy. Bad lengths are refused. */
+static void test_c2r_against_direct_sum(void)
 {
     static const size_t ns[] = {2, 4, 6, 8, 10, 14, 16, 22, 26, 30, 42, 64, 98, 122, 250,
-                                134, 1680, 2048, 4374, 8820, 16464};
+                                134, 1680, 2048, 4374, 8820, 16384, 16464};
     vbi_rng rng;
     vbi_rng_seed(&rng, 0xf0f0);
     for (size_t t = 0; t < sizeof ns / sizeof ns[0]; t++) {
         const size_t n = ns[t], h = n / 2;
-        double(*Y)[2] = malloc((h + 1) * sizeof *Y);
-        fftw_complex *F = fftw_malloc((h + 1) * sizeof *F);
-        double *a = malloc(n * sizeof *a), *b = fftw_malloc(n * sizeof *b);
+        double(*Y)[2] = malloc((h + 1) * sizeof *Y), (*Y0)[2] = malloc((h + 1) * sizeof *Y0);
+        double *a = malloc(n * sizeof *a), *c = malloc(n * sizeof *c), *s = malloc(n * sizeof *s);
         double norm = 0;
         for (size_t k = 0; k <= h; k++) {
-            Y[k][0] = F[k][0] = vbi_rng_uniform(&rng) - 0.5;
-            Y[k][1] = F[k][1] = vbi_rng_uniform(&rng) - 0.5;
+            Y[k][0] = Y0[k][0] = vbi_rng_uniform(&rng) - 0.5;
+            Y[k][1] = Y0[k][1] = vbi_rng_uniform(&rng) - 0.5;
             norm += (k == 0 || k == h ? 1.0 : 2.0) * hypot(Y[k][0], Y[k][1]);
         }
-        fftw_plan p = fftw_plan_dft_c2r_1d((int)n, F, b, FFTW_ESTIMATE);
-        fftw_execute(p);
-        fftw_destroy_plan(p);
+        for (size_t m = 0; m < n; m++) {
+            c[m] = cos(2.0 * M_PI * (double)m / (double)n);
+            s[m] = sin(2.0 * M_PI * (double)m / (double)n);
+        }
         CHECK_INT(vbi_road_c2r(n, Y, a), 0);
         double worst = 0;
-        for (size_t j = 0; j < n; j++)
-            worst = fmax(worst, fabs(a[j] - b[j]));
+        for (size_t j = 0; j < n; j++) {
+            double sum = 0;
+            for (size_t k = 1; k < h; k++) {
+                const size_t m = (j * k) % n;
+                sum += Y0[k][0] * c[m] - Y0[k][1] * s[m];
+            }
+            const double ref = Y0[0][0] + 2.0 * sum + (j % 2 ? -Y0[h][0] : Y0[h][0]);
+            worst = fmax(worst, fabs(a[j] - ref));
+        }
         if (!(worst <= 1e-14 * norm))
-            fprintf(stderr, "  n = %zu: max |c2r - fftw| = %g (sum |Y| %g)\n", n, worst, norm);
+            fprintf(stderr, "  n = %zu: max |c2r - direct| = %g (sum |Y| %g)\n", n, worst, norm);
         CHECK(worst <= 1e-14 * norm);
         free(Y);
-        fftw_free(F);
+        free(Y0);
         free(a);
-        fftw_free(b);
+        free(c);
+        free(s);
     }
     double Y[70][2] = {{0}}, out[140];
     CHECK_INT(vbi_road_c2r(7, Y, out), -1);   /* odd */
@@ -1032,7 +1044,7 @@ int main(void)
     RUN(test_fft_length);
     RUN(test_lines_exact_energy);
     RUN(test_fft_equals_direct_sum);
-    RUN(test_c2r_against_fftw);
+    RUN(test_c2r_against_direct_sum);
     RUN(test_variance_full_period);
     RUN(test_variance_window_statistical);
     RUN(test_psd_slope);

@@ -401,19 +401,20 @@ vbi_status vbi_road_create(const vbi_road_params *p, double x_from, double x_to,
         memcpy(road->features, p->features, (size_t)p->n_features * sizeof p->features[0]);
     road->analytic = (p->gd_n0 == 0.0 && p->file_n == 0 && reach == 0);
 
-    /* Two arrays of n_fft >= n_ext >= n samples serve the whole build: the
-     * spectrum, transformed into `synth`, leaves its array free to hold the
-     * grid's samples (ext), and `synth`, once copied out, receives the
-     * filtered profile (road->z then has n_fft >= n places, n used).
+    /* Two arrays serve the whole build: the spectrum (n_fft/2 + 1 complex
+     * values, n_fft + 2 doubles), transformed into `synth` (n_fft >= n_ext
+     * >= n samples), leaves its array free to hold the grid's samples (ext),
+     * and `synth`, once copied out, receives the filtered profile (road->z
+     * then has n_fft >= n places, n used).
      * Every further array would cost its first touch (about 3 us a page on
      * the reference machine, more than the arithmetic that fills it). */
     if (n_fft > 0) {
-        ext = vbi_malloc(n_fft, sizeof *ext);
+        ext = vbi_malloc(n_fft + 2, sizeof *ext);
         synth = vbi_malloc(n_fft, sizeof *synth);
         if (!ext || !synth)
             goto nomem;
-        st = vbi_road_synthesize_into(n_fft, dx, p->gd_n0, p->waviness, p->band, p->seed, ext,
-                                      synth, err);
+        st = vbi_road_synthesize_into(n_fft, dx, p->gd_n0, p->waviness, p->band, p->seed,
+                                      (double(*)[2])ext, synth, err);
         if (st != VBI_OK)
             goto fail;
         /* Sample j of the periodic line sum is synth[j mod n_fft]. */

@@ -56,31 +56,26 @@ void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
 
 /* out[j] = sum_{k=0}^{n-1} Y_k e^{+2 pi i j k/n}, j < n, for even n and
  * Hermitian Y given as Y[0..n/2] ({re, im}; the imaginary parts of Y_0 and
- * Y_{n/2} ignored): the unnormalised c2r, computed by FFTW's HC2R, whose
- * plans cost a fraction of c2r's (fft.c). Y is not changed; out must not
- * overlap it. Returns 0, -1 for an odd or zero n, -2 when memory or a plan
- * is not had. */
+ * Y_{n/2} ignored): the unnormalised c2r, by FFTW's c2r (fft.c; one plan
+ * per length, kept). Y is overwritten (c2r's scratch); out must not overlap
+ * it. Returns 0, -1 for an odd or zero n, -2 when FFTW cannot plan. */
 int vbi_road_c2r(size_t n, double (*Y)[2], double *out);
-/* The same transform from Y already in FFTW's halfcomplex order,
- * hc[k] = Re Y_k (0 <= k <= n/2), hc[n-k] = Im Y_k (0 < k < n/2): what
- * vbi_road_c2r computes after packing Y so. hc is overwritten (FFTW may use
- * it as scratch); out must not overlap it. Returns as vbi_road_c2r. */
-int vbi_road_hc2r(size_t n, double *hc, double *out);
 
 /* The n_fft samples z_j (m), j = 0..n_fft-1, of the line sum of
  * vbi_road_lines (same arguments, same lines) through one real inverse
- * transform (vbi_road_hc2r), into the caller's z[n_fft]. Allocates its own
+ * transform (vbi_road_c2r), into the caller's z[n_fft]. Allocates its own
  * workspace and frees it before returning. VBI_ENOMEM if memory is not
  * had, VBI_EINVAL for an odd n_fft. */
 vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double waviness,
                                const double band[2], uint64_t seed, double *z,
                                vbi_error *err);
-/* vbi_road_synthesize in the caller's workspace hc[n_fft] (the spectrum,
- * overwritten by the transform; free for other use afterwards): the same
- * samples bit for bit, and no memory of its own beyond FFTW's plan. */
+/* vbi_road_synthesize in the caller's workspace spec[n_fft/2 + 1] (the
+ * spectrum, overwritten by the transform; free for other use afterwards):
+ * the same samples bit for bit, and no memory of its own beyond FFTW's
+ * plan. */
 vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, double waviness,
-                                    const double band[2], uint64_t seed, double *hc, double *z,
-                                    vbi_error *err);
+                                    const double band[2], uint64_t seed, double (*spec)[2],
+                                    double *z, vbi_error *err);
 
 /* Moving average of length `length` (m) of the piecewise-linear interpolant
  * of z[0..n) at spacing dx, evaluated at the samples:

@@ -8,7 +8,7 @@
  * 8608 users commonly take, e.g. Agostinacchio, Ciampa & Olita, "The
  * vibrations induced by surface irregularities in road pavements - a
  * Matlab approach", Eur. Transp. Res. Rev. 6, 2014), summed for all grid
- * points at once by one real inverse transform (vbi_road_c2r, fft.c).
+ * points at once by one FFTW real inverse transform (vbi_road_c2r, fft.c).
  *
  * Why deterministic amplitudes rather than Rayleigh ones (A_k drawn with
  * the same E[A_k^2]): with deterministic A_k every realisation has, over
@@ -129,8 +129,8 @@ void vbi_road_lines(size_t n_fft, double dx, double gd_n0, double waviness,
 }
 
 vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, double waviness,
-                                    const double band[2], uint64_t seed, double *hc, double *z,
-                                    vbi_error *err)
+                                    const double band[2], uint64_t seed, double (*spec)[2],
+                                    double *z, vbi_error *err)
 {
     if (n_fft < 2 || n_fft % 2 != 0 || n_fft > VBI_ROAD_MAX_SAMPLES)
         return vbi_error_set(err, VBI_EINVAL, "road: no transform of %zu points (odd)", n_fft);
@@ -139,33 +139,36 @@ vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, doubl
     vbi_rng rng;
     vbi_rng_seed(&rng, seed);
 
-    /* The transform computes, unnormalised, out[j] = sum_{k=0}^{n-1} Y_k
-     * e^{+2 pi i j k / n} with Y_{n-k} = conj(Y_k) implied (as FFTW's c2r,
-     * FFTW manual §4.8.3 "1d Real-data DFTs"), i.e.
+    /* FFTW's c2r computes, unnormalised, out[j] = sum_{k=0}^{n-1} Y_k
+     * e^{+2 pi i j k / n} with Y_{n-k} = conj(Y_k) implied (FFTW manual §4.8
+     * "What FFTW Really Computes", §4.8.3 "1d Real-data DFTs"), i.e.
      *   out[j] = Y_0 + sum_{k=1}^{n/2-1} 2 Re(Y_k e^{2 pi i j k/n}) + Re(Y_{n/2}) (-1)^j.
      * For z_j = sum_k A_k cos(2 pi j k/n + phi_k) that needs
      *   Y_k = (A_k / 2) e^{i phi_k}  (0 < k < n/2),  Y_{n/2} = A_{n/2} cos(phi_{n/2}),
-     * Y_0 = 0, and no 1/n factor; stored straight into the halfcomplex
-     * array of vbi_road_hc2r (hc[k] = Re Y_k, hc[n-k] = Im Y_k), each line
-     * made (vbi_road_lines' draws, in its order) and used at once. */
-    hc[0] = 0.0;
+     * Y_0 = 0, and no 1/n factor; each line made (vbi_road_lines' draws, in
+     * its order) and stored at once. */
+    spec[0][0] = 0.0;
+    spec[0][1] = 0.0;
     for (size_t k = 1; k <= half; k++) {
         double amp, phase;
         road_line(k, half, dn, gd_n0, waviness, band, vbi_rng_uniform(&rng), &amp, &phase);
         if (k == half) {
-            hc[half] = amp * cos(phase);
+            spec[half][0] = amp * cos(phase);
+            spec[half][1] = 0.0;
         } else if (amp != 0.0) {
-            hc[k] = 0.5 * amp * cos(phase);
-            hc[n_fft - k] = 0.5 * amp * sin(phase);
+            spec[k][0] = 0.5 * amp * cos(phase);
+            spec[k][1] = 0.5 * amp * sin(phase);
         } else {
             /* lines outside the band (most of them: band[1] is far below
-             * the Nyquist frequency) are zero without their cosine and sine */
-            hc[k] = 0.0;
-            hc[n_fft - k] = 0.0;
+             * the Nyquist frequency) are zero without their cosine and sine
+             * (0.5 * 0 * cos(phase) would be a zero too, of either sign:
+             * added to the nonzero lines it changes no sum) */
+            spec[k][0] = 0.0;
+            spec[k][1] = 0.0;
         }
     }
-    if (vbi_road_hc2r(n_fft, hc, z))
-        return vbi_error_set(err, VBI_ENOMEM, "road: out of memory for a %zu-point transform",
+    if (vbi_road_c2r(n_fft, spec, z))
+        return vbi_error_set(err, VBI_ENOMEM, "road: FFTW could not plan a %zu-point transform",
                              n_fft);
     return VBI_OK;
 }
@@ -174,12 +177,12 @@ vbi_status vbi_road_synthesize(size_t n_fft, double dx, double gd_n0, double wav
                                const double band[2], uint64_t seed, double *z,
                                vbi_error *err)
 {
-    double *hc = vbi_malloc(n_fft, sizeof *hc);
-    if (!hc)
+    double(*spec)[2] = vbi_malloc(n_fft / 2 + 1, sizeof *spec);
+    if (!spec)
         return vbi_error_set(err, VBI_ENOMEM,
                              "road: out of memory for a %zu-point roughness synthesis", n_fft);
     const vbi_status st =
-        vbi_road_synthesize_into(n_fft, dx, gd_n0, waviness, band, seed, hc, z, err);
-    vbi_free(hc);
+        vbi_road_synthesize_into(n_fft, dx, gd_n0, waviness, band, seed, spec, z, err);
+    vbi_free(spec);
     return st;
 }
