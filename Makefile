@@ -50,7 +50,13 @@ EXAMPLE_SRC := $(sort $(wildcard examples/*.c))
 # The git commit the build comes from (vbi_version), in a generated file
 # rewritten only when it changes: empty outside a git checkout.
 VERSION_C := $(BUILD)/gen/version.c
-LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/version.o
+LIB_OBJ   := $(LIB_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/version.o $(BUILD)/obj/road_wisdom.o
+# The road synthesis' table of FFTW plans (src/road/road_wisdom.h): every
+# transform length up to ROAD_WISDOM_MAX planned once here, against the FFTW
+# being linked, by scripts/road-wisdom.c (about 3 s of CPU).
+ROAD_WISDOM_MAX := 262144
+ROAD_WISDOM_GEN := $(BUILD)/gen/road-wisdom
+ROAD_WISDOM_C   := $(BUILD)/gen/road_wisdom.c
 # docs/config.md and docs/results.md are built into the command (vbi help).
 HELP_C    := $(BUILD)/gen/help_text.c
 CLI_OBJ   := $(CLI_SRC:%.c=$(BUILD)/obj/%.o) $(BUILD)/obj/help_text.o
@@ -132,6 +138,18 @@ $(VERSION_C): FORCE
 	 if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
 
 $(BUILD)/obj/version.o: $(VERSION_C) $(FLAGS) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -c $< -o $@
+
+$(ROAD_WISDOM_GEN): scripts/road-wisdom.c src/road/road_wisdom.h $(FLAGS) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) -std=c11 -O2 -Isrc $(shell pkg-config --cflags fftw3) -o $@ $< \
+	  $(shell pkg-config --libs fftw3)
+
+$(ROAD_WISDOM_C): $(ROAD_WISDOM_GEN)
+	$(ROAD_WISDOM_GEN) $@ $(ROAD_WISDOM_MAX)
+
+$(BUILD)/obj/road_wisdom.o: $(ROAD_WISDOM_C) src/road/road_wisdom.h $(FLAGS) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -c $< -o $@
 

@@ -4,6 +4,7 @@
  * profiles, every input error and every failed allocation of
  * vbi_road_create.
  */
+#include <fftw3.h>
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -14,6 +15,7 @@
 #include "common/rng.h"
 #include "harness.h"
 #include "road/road_internal.h"
+#include "road/road_wisdom.h"
 #include "vbi/road.h"
 
 #ifndef M_PI
@@ -323,6 +325,67 @@ static void test_c2r_against_direct_sum(void)
     double Y[70][2] = {{0}}, out[140];
     CHECK_INT(vbi_road_c2r(7, Y, out), -1);   /* odd */
     CHECK_INT(vbi_road_c2r(0, Y, out), -1);
+}
+
+/* The build's table of FFTW plans (scripts/road-wisdom.c, road_wisdom.h)
+ * against FFTW's own search, from a planner that knows nothing: for
+ * lengths across the table (its first and last, the seed case's 16384,
+ * radices 3, 5, 7 and a mixed one), the imported record alone must make a
+ * plan (FFTW_WISDOM_ONLY: no search allowed), that plan must be the very
+ * one the search then chooses (fftw_sprint_plan's description of every
+ * solver and codelet, character for character), and both must give the
+ * same bits on the same spectrum. A length outside the table imports
+ * nothing. (The table is made by this build's FFTW, so the import cannot
+ * be refused here.) */
+static void test_wisdom_table_is_the_search(void)
+{
+    static const size_t ns[] = {16, 1680, 4374, 8820, 15750, 16384, 20160, 262144};
+    const unsigned flags = FFTW_ESTIMATE | FFTW_NO_SIMD;
+    vbi_rng rng;
+    vbi_rng_seed(&rng, 0x715d);
+    CHECK(vbi_road_wisdom_n_lengths > 0);
+    CHECK_INT((long long)vbi_road_wisdom_lengths[0].n, 16);
+    CHECK_INT((long long)vbi_road_wisdom_lengths[vbi_road_wisdom_n_lengths - 1].n, 262144);
+    for (size_t t = 0; t < sizeof ns / sizeof ns[0]; t++) {
+        const size_t n = ns[t], h = n / 2;
+        fftw_complex *Y = fftw_malloc((h + 1) * sizeof *Y), *Y2 = fftw_malloc((h + 1) * sizeof *Y2);
+        double *a = fftw_malloc(n * sizeof *a), *b = fftw_malloc(n * sizeof *b);
+        for (size_t k = 0; k <= h; k++)
+            Y[k][0] = vbi_rng_uniform(&rng) - 0.5, Y[k][1] = vbi_rng_uniform(&rng) - 0.5;
+        memcpy(Y2, Y, (h + 1) * sizeof *Y);
+        fftw_forget_wisdom();
+        road_planner_lock();
+        const int imported = vbi_road_wisdom_import(n);
+        fftw_plan p1 = fftw_plan_dft_c2r_1d((int)n, Y, a, flags | FFTW_WISDOM_ONLY);
+        fftw_forget_wisdom();
+        fftw_plan p2 = fftw_plan_dft_c2r_1d((int)n, Y2, b, flags);
+        road_planner_unlock();
+        CHECK_INT(imported, 1);
+        CHECK(p1 != NULL && p2 != NULL);
+        if (p1 && p2) {
+            char *s1 = fftw_sprint_plan(p1), *s2 = fftw_sprint_plan(p2);
+            CHECK(s1 && s2 && strcmp(s1, s2) == 0);
+            if (s1 && s2 && strcmp(s1, s2) != 0)
+                fprintf(stderr, "  n = %zu: table's plan\n%s\nsearch's plan\n%s\n", n, s1, s2);
+            free(s1);
+            free(s2);
+            fftw_execute(p1);
+            fftw_execute(p2);
+            CHECK(memcmp(a, b, n * sizeof *a) == 0);
+        }
+        road_planner_lock();
+        fftw_destroy_plan(p1);
+        fftw_destroy_plan(p2);
+        road_planner_unlock();
+        fftw_free(Y);
+        fftw_free(Y2);
+        fftw_free(a);
+        fftw_free(b);
+    }
+    road_planner_lock();
+    CHECK_INT(vbi_road_wisdom_import(22), 0);     /* 2 x 11: not 7-smooth */
+    CHECK_INT(vbi_road_wisdom_import(263424), 0); /* 7-smooth, beyond the table */
+    road_planner_unlock();
 }
 
 static void test_variance_full_period(void)
@@ -1045,6 +1108,7 @@ int main(void)
     RUN(test_lines_exact_energy);
     RUN(test_fft_equals_direct_sum);
     RUN(test_c2r_against_direct_sum);
+    RUN(test_wisdom_table_is_the_search);
     RUN(test_variance_full_period);
     RUN(test_variance_window_statistical);
     RUN(test_psd_slope);

@@ -24,11 +24,27 @@
  * the alignment it was made for (manual §4.6 "New-array Execute
  * Functions"), otherwise the transform is planned, run and destroyed as
  * before. Kept plans live until the process ends (FFTW's own record of
- * earlier plans, its wisdom, does the same). */
+ * earlier plans, its wisdom, does the same).
+ *
+ * Choosing a c2r plan is the expensive part: FFTW_ESTIMATE does not time
+ * anything, but it still searches every algorithm for the transform and
+ * its sub-problems, 2-4 ms for a new length of 10^4 points on the reference
+ * machine (issue 17), against 0.5 ms for the transform itself. So the
+ * search is made once per length at build time (scripts/road-wisdom.c,
+ * the table of road_wisdom.h) and a process imports FFTW's record of its
+ * outcome (fftw_import_wisdom_from_string, FFTW manual §4.7) before the
+ * first plan of that length: the planner then rebuilds the same plan from
+ * the record without searching, as it does anyway after every search
+ * (api/apiplan.c), so the arithmetic and the bits are those of the search.
+ * A length outside the table, arrays at another alignment, or an FFTW
+ * whose configuration differs from the build's (the import checks FFTW's
+ * signature and refuses) are planned by the search as before. */
 #include <fftw3.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include "road/road_internal.h"
+#include "road/road_wisdom.h"
 
 #define ROAD_FFTW_FLAGS (FFTW_ESTIMATE | FFTW_NO_SIMD)
 
@@ -39,6 +55,42 @@ static struct {
     fftw_plan plan;
 } kept[ROAD_PLANS]; /* guarded by road_planner_lock */
 static int n_kept;
+
+static int wisdom_refused; /* FFTW refused the table once; guarded by road_planner_lock */
+
+int vbi_road_wisdom_import(size_t n)
+{
+    size_t lo = 0, hi = vbi_road_wisdom_n_lengths;
+    while (lo < hi) { /* the first length >= n */
+        const size_t mid = lo + (hi - lo) / 2;
+        if (vbi_road_wisdom_lengths[mid].n < n)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (wisdom_refused || lo == vbi_road_wisdom_n_lengths || vbi_road_wisdom_lengths[lo].n != n)
+        return 0;
+    const size_t e0 = vbi_road_wisdom_lengths[lo].first, e1 = vbi_road_wisdom_lengths[lo + 1].first;
+    /* the text FFTW exported (one header line, one line per entry, ")");
+     * the generator keeps each length within ROAD_WISDOM_MAX_ENTRIES */
+    char text[ROAD_WISDOM_TEXT];
+    int len = snprintf(text, sizeof text, "%s", vbi_road_wisdom_header);
+    for (size_t i = e0; i < e1 && len > 0 && (size_t)len < sizeof text; i++) {
+        const vbi_road_wisdom_entry *w = &vbi_road_wisdom_entries[i];
+        const unsigned *f = vbi_road_wisdom_flags[w->flags];
+        len += snprintf(text + len, sizeof text - (size_t)len,
+                        "  (%s %d #x%x #x%x #x%x #x%x #x%x #x%x #x%x)\n",
+                        vbi_road_wisdom_names[w->name], (int)w->id, f[0], f[1], f[2], w->md5[0],
+                        w->md5[1], w->md5[2], w->md5[3]);
+    }
+    if (len > 0 && (size_t)len + 2 < sizeof text)
+        len += snprintf(text + len, sizeof text - (size_t)len, ")\n");
+    if (!(len > 0 && (size_t)len < sizeof text) || !fftw_import_wisdom_from_string(text)) {
+        wisdom_refused = 1;
+        return 0;
+    }
+    return 1;
+}
 
 /* The kept plan for (n, Y, out), made and kept if there is room; NULL when
  * none fits, *fresh then holds a plan the caller destroys (NULL if FFTW
@@ -53,7 +105,15 @@ static fftw_plan plan_for(size_t n, double (*Y)[2], double *out, fftw_plan *fres
         if (kept[i].n == n && kept[i].align_in == ai && kept[i].align_out == ao)
             p = kept[i].plan;
     if (!p) {
-        fftw_plan q = fftw_plan_dft_c2r_1d((int)n, Y, out, ROAD_FFTW_FLAGS);
+        /* FFTW_WISDOM_ONLY: a plan only if FFTW already holds its record
+         * (an earlier plan of this length in the process), at the cost of
+         * a hash lookup otherwise; then the build's record, then search. */
+        fftw_plan q = fftw_plan_dft_c2r_1d((int)n, Y, out, ROAD_FFTW_FLAGS | FFTW_WISDOM_ONLY);
+        if (!q) {
+            if (ai == 0 && ao == 0)
+                vbi_road_wisdom_import(n);
+            q = fftw_plan_dft_c2r_1d((int)n, Y, out, ROAD_FFTW_FLAGS);
+        }
         if (q && n_kept < ROAD_PLANS) {
             kept[n_kept].n = n;
             kept[n_kept].align_in = ai;

@@ -18,8 +18,20 @@
  * H itself is already down to 0.13 for a = 0.24 m).
  */
 #include <math.h>
+#include <string.h>
 
 #include "road/road_internal.h"
+
+/* Two doubles side by side (GCC's and Clang's vector extension: SSE2 on
+ * x86-64, NEON on AArch64), loaded from any address. */
+typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
+
+static inline v2d load2(const double *p)
+{
+    v2d v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
 
 size_t vbi_road_ma_reach(double length, double dx)
 {
@@ -79,26 +91,31 @@ void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, doub
         w[j] /= total;
 
     /* out[m] = w_0 z_i + sum_{j=1}^{reach} w_j (z_{i-j} + z_{i+j}), i = m + reach,
-     * summed in that order of j for every m, four outputs at a time: their
-     * sums are independent, so they proceed side by side instead of each
-     * waiting on its own chain of adds, and each is the same sum, bit for
-     * bit, as summed alone. */
+     * summed in that order of j for every m, eight outputs at a time in
+     * two-double vectors: their sums are independent, so they proceed side
+     * by side instead of each waiting on its own chain of adds, and each
+     * lane is the same sum, bit for bit, as summed alone (elementwise
+     * products and adds, nothing across lanes; ISO C's -ffp-contract=off
+     * makes no fused multiply-adds of them). */
     const size_t n_out = n > 2 * reach ? n - 2 * reach : 0;
     size_t m = 0;
-    for (; m + 4 <= n_out; m += 4) {
+    for (; m + 8 <= n_out; m += 8) {
         const double *c = z + m + reach;
-        double s0 = w[0] * c[0], s1 = w[0] * c[1], s2 = w[0] * c[2], s3 = w[0] * c[3];
+        const v2d w0 = {w[0], w[0]};
+        v2d s0 = w0 * load2(c), s1 = w0 * load2(c + 2), s2 = w0 * load2(c + 4),
+            s3 = w0 * load2(c + 6);
         for (size_t j = 1; j <= reach; j++) {
-            const double wj = w[j], *l = c - j, *r = c + j;
-            s0 += wj * (l[0] + r[0]);
-            s1 += wj * (l[1] + r[1]);
-            s2 += wj * (l[2] + r[2]);
-            s3 += wj * (l[3] + r[3]);
+            const v2d wj = {w[j], w[j]};
+            const double *l = c - j, *r = c + j;
+            s0 += wj * (load2(l) + load2(r));
+            s1 += wj * (load2(l + 2) + load2(r + 2));
+            s2 += wj * (load2(l + 4) + load2(r + 4));
+            s3 += wj * (load2(l + 6) + load2(r + 6));
         }
-        out[m] = s0;
-        out[m + 1] = s1;
-        out[m + 2] = s2;
-        out[m + 3] = s3;
+        memcpy(out + m, &s0, sizeof s0);
+        memcpy(out + m + 2, &s1, sizeof s1);
+        memcpy(out + m + 4, &s2, sizeof s2);
+        memcpy(out + m + 6, &s3, sizeof s3);
     }
     for (; m < n_out; m++) {
         const double *c = z + m + reach;

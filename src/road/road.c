@@ -417,11 +417,16 @@ vbi_status vbi_road_create(const vbi_road_params *p, double x_from, double x_to,
                                       (double(*)[2])ext, synth, err);
         if (st != VBI_OK)
             goto fail;
-        /* Sample j of the periodic line sum is synth[j mod n_fft]. */
+        /* Sample j of the periodic line sum is synth[j mod n_fft]: the
+         * first index reduced once, then stepped (a division per sample
+         * cost more than the copy). */
         const long long nf = (long long)n_fft;
+        long long j = j_ext % nf;
+        size_t k = (size_t)(j < 0 ? j + nf : j);
         for (size_t i = 0; i < n_ext; i++) {
-            long long j = (j_ext + (long long)i) % nf;
-            ext[i] = synth[j < 0 ? j + nf : j];
+            ext[i] = synth[k];
+            if (++k == n_fft)
+                k = 0;
         }
     } else {
         ext = vbi_calloc(n_ext, sizeof *ext);

@@ -32,6 +32,7 @@
  * mean squares add up to integral_band Gd dn identically (to round-off).
  */
 #include <math.h>
+#include <string.h>
 
 #include "common/alloc.h"
 #include "common/rng.h"
@@ -149,7 +150,16 @@ vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, doubl
      * its order) and stored at once. */
     spec[0][0] = 0.0;
     spec[0][1] = 0.0;
-    for (size_t k = 1; k <= half; k++) {
+    size_t k = 1;
+    for (; k <= half; k++) {
+        /* Every line from the first whose cell starts at or above band[1]
+         * is empty ((k - 1/2) dn grows with k), so the loop stops there and
+         * the rest are zeros: the uniforms they would draw decide nothing.
+         * (The Nyquist line then gets +0 where amp * cos(phase) could give
+         * -0; a zero of either sign leaves every nonzero sum of the
+         * transform unchanged.) */
+        if (((double)k - 0.5) * dn >= band[1])
+            break;
         double amp, phase;
         road_line(k, half, dn, gd_n0, waviness, band, vbi_rng_uniform(&rng), &amp, &phase);
         if (k == half) {
@@ -167,6 +177,8 @@ vbi_status vbi_road_synthesize_into(size_t n_fft, double dx, double gd_n0, doubl
             spec[k][1] = 0.0;
         }
     }
+    if (k <= half)
+        memset(spec[k], 0, (half + 1 - k) * sizeof spec[0]);
     if (vbi_road_c2r(n_fft, spec, z))
         return vbi_error_set(err, VBI_ENOMEM, "road: FFTW could not plan a %zu-point transform",
                              n_fft);
