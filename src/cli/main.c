@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli/cli.h"
+#include "cli/memory.h"
 
 /* OpenBLAS would start its own threads for the small per-step solves; vbi
  * parallelises over cases instead (OpenMP), so BLAS runs single-threaded. */
@@ -402,6 +403,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, int (**run)(const cli_opts *))
 #ifndef VBI_CLI_NO_MAIN
 int main(int argc, char **argv)
 {
+    cli_keep_freed_memory();  /* cli/memory.h */
     vbi_blas_single_thread(); /* before any thread starts */
     if (argc < 2) {
         print_usage(stderr);

@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include "cli/cli.h"
+#include "cli/memory.h"
 #include "mpi/mpi_scheduler.h"
 
 /* As in vbi: parallel over jobs, so BLAS single-threaded. */
@@ -62,6 +63,7 @@ static int run_command(vbi_mpi *m, int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    cli_keep_freed_memory();  /* cli/memory.h */
     vbi_blas_single_thread(); /* before any thread starts */
     int provided = MPI_THREAD_SINGLE;
     if (MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS) {
