@@ -22,16 +22,12 @@
 
 #include "road/road_internal.h"
 
-/* Two doubles side by side (GCC's and Clang's vector extension: SSE2 on
- * x86-64, NEON on AArch64), loaded from any address. */
-typedef double v2d __attribute__((vector_size(2 * sizeof(double))));
-
-static inline v2d load2(const double *p)
-{
-    v2d v;
-    memcpy(&v, p, sizeof v);
-    return v;
-}
+/* Four doubles side by side (GCC's and Clang's vector extension): two SSE2
+ * registers on a plain x86-64, one AVX register in vbi_road_ma_apply's AVX2
+ * clone, whichever the CPU has (target_clones: chosen once, when the
+ * program loads). The lanes' operations are the same IEEE products and
+ * sums either way, so both clones give the same bits. */
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
 
 size_t vbi_road_ma_reach(double length, double dx)
 {
@@ -63,6 +59,9 @@ static double hat_in_window(size_t j, double h)
     return w;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, double *work,
                        double *out)
 {
@@ -92,30 +91,32 @@ void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, doub
 
     /* out[m] = w_0 z_i + sum_{j=1}^{reach} w_j (z_{i-j} + z_{i+j}), i = m + reach,
      * summed in that order of j for every m, eight outputs at a time in
-     * two-double vectors: their sums are independent, so they proceed side
-     * by side instead of each waiting on its own chain of adds, and each
-     * lane is the same sum, bit for bit, as summed alone (elementwise
-     * products and adds, nothing across lanes; ISO C's -ffp-contract=off
-     * makes no fused multiply-adds of them). */
+     * vector lanes: their sums are independent, so they proceed side by
+     * side instead of each waiting on its own chain of adds, and each lane
+     * is the same sum, bit for bit, as summed alone (elementwise products
+     * and adds, nothing across lanes; ISO C's -ffp-contract=off makes no
+     * fused multiply-adds of them, and the AVX2 clone enables no FMA). */
     const size_t n_out = n > 2 * reach ? n - 2 * reach : 0;
     size_t m = 0;
     for (; m + 8 <= n_out; m += 8) {
         const double *c = z + m + reach;
-        const v2d w0 = {w[0], w[0]};
-        v2d s0 = w0 * load2(c), s1 = w0 * load2(c + 2), s2 = w0 * load2(c + 4),
-            s3 = w0 * load2(c + 6);
+        const v4d w0 = {w[0], w[0], w[0], w[0]};
+        v4d s0, s1, a0, a1, b0, b1;
+        memcpy(&a0, c, sizeof a0);
+        memcpy(&a1, c + 4, sizeof a1);
+        s0 = w0 * a0;
+        s1 = w0 * a1;
         for (size_t j = 1; j <= reach; j++) {
-            const v2d wj = {w[j], w[j]};
-            const double *l = c - j, *r = c + j;
-            s0 += wj * (load2(l) + load2(r));
-            s1 += wj * (load2(l + 2) + load2(r + 2));
-            s2 += wj * (load2(l + 4) + load2(r + 4));
-            s3 += wj * (load2(l + 6) + load2(r + 6));
+            const v4d wj = {w[j], w[j], w[j], w[j]};
+            memcpy(&a0, c - j, sizeof a0);
+            memcpy(&a1, c - j + 4, sizeof a1);
+            memcpy(&b0, c + j, sizeof b0);
+            memcpy(&b1, c + j + 4, sizeof b1);
+            s0 += wj * (a0 + b0);
+            s1 += wj * (a1 + b1);
         }
         memcpy(out + m, &s0, sizeof s0);
-        memcpy(out + m + 2, &s1, sizeof s1);
-        memcpy(out + m + 4, &s2, sizeof s2);
-        memcpy(out + m + 6, &s3, sizeof s3);
+        memcpy(out + m + 4, &s1, sizeof s1);
     }
     for (; m < n_out; m++) {
         const double *c = z + m + reach;
