@@ -419,6 +419,17 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
     /* row by row in a register, each row's terms in column order (bv is
      * zero here), two rows at a time (solve_v2) */
     int qr = 0;
+    for (; qr + 4 <= nv; qr += 4) { /* four rows a pass: t1, t2 read once for them */
+        solve_v2 acc0 = solve_v2_load(bv + qr), acc1 = solve_v2_load(bv + qr + 2);
+        for (int qc = 0; qc < nv; qc++) {
+            const double u = t1[qc], w = t2[qc];
+            const double *m = Mv + qr + (size_t)qc * nv, *c = Cv + qr + (size_t)qc * nv;
+            acc0 += solve_v2_load(m) * u + solve_v2_load(c) * w;
+            acc1 += solve_v2_load(m + 2) * u + solve_v2_load(c + 2) * w;
+        }
+        solve_v2_store(bv + qr, acc0);
+        solve_v2_store(bv + qr + 2, acc1);
+    }
     for (; qr + 2 <= nv; qr += 2) {
         solve_v2 acc = solve_v2_load(bv + qr);
         for (int qc = 0; qc < nv; qc++)
@@ -453,6 +464,16 @@ static void step_free_solution(vbi_sim *s, int vehicles_on, int with_columns)
     /* symmetric: row q = column q; two rows at a time (solve_v2), each
      * row's terms in column order */
     int q = 0;
+    for (; q + 4 <= nv; q += 4) { /* four rows a pass */
+        solve_v2 acc0 = {0, 0}, acc1 = {0, 0};
+        for (int p = 0; p < nv; p++) {
+            const double u = t1[p], *r = s->Vinv + q + (size_t)p * nv;
+            acc0 += solve_v2_load(r) * u;
+            acc1 += solve_v2_load(r + 2) * u;
+        }
+        solve_v2_store(yv + q, acc0);
+        solve_v2_store(yv + q + 2, acc1);
+    }
     for (; q + 2 <= nv; q += 2) {
         solve_v2 acc = {0, 0};
         for (int p = 0; p < nv; p++)
