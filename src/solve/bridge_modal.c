@@ -732,6 +732,8 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
                                  vbi_section *sta, double *acc)
 {
     modal_batch *mb = s->mbatch;
+    if (!mb) /* no site yet: nothing to compute */
+        return;
     if (s->sites_changed)
         batch_build(s);
     const int k = s->k, loaded = s->n_on > 0;
