@@ -59,7 +59,11 @@ static double hat_in_window(size_t j, double h)
     return w;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
+/* Not under Clang: Clang 14 names the dispatcher of an external function
+ * "vbi_road_ma_apply.ifunc", and road.c's call to vbi_road_ma_apply is left
+ * undefined at link time (the fuzz build); Clang's build keeps the default
+ * code, the same bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, double *work,
