@@ -30,7 +30,7 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
         const double w = s->md->omega[j];
         /* phi^T C phi = alpha + beta w^2 = 2 xi w for Rayleigh damping */
         s->bw2[j] = w * w;
-        s->ibw2[j] = 1 / (w * w); /* the responses' Omega^-2: a product per step */
+        s->ibw2[j] = 1 / (w * w); /* the free step's Omega^-2 (of no load: f * ibw2 = +0 = f / bw2) */
         s->b2xw[j] = b->rayleigh_alpha + b->rayleigh_beta * w * w;
         s->bdiag[j] = w * w + s->a1 * s->b2xw[j] + s->a0;
     }
@@ -203,7 +203,7 @@ static void modal_prepare_responses(vbi_sim *s)
     double *restrict phiF = s->phiF, *restrict phiFs = s->phiFs, *restrict qw = s->qw,
                      *restrict qd = s->qd, *restrict qa = s->qa;
     const double *restrict x = s->x, *restrict xd = s->xd, *restrict xdd = s->xdd,
-                           *restrict ibw2 = s->ibw2;
+                           *restrict bw2 = s->bw2;
     const double al = s->b->rayleigh_alpha, be = s->b->rayleigh_beta;
     const double corr = s->static_correction ? 1.0 : 0.0, uncorr = 1 - corr;
     if (s->n_on == 2) {
@@ -216,7 +216,7 @@ static void modal_prepare_responses(vbi_sim *s)
         int j = 0;
         for (; j + 2 <= k; j += 2) {
             const solve_v2 f = (zero - solve_v2_load(h0 + j) * F0) - solve_v2_load(h1 + j) * F1;
-            const solve_v2 fs = f * solve_v2_load(ibw2 + j), v = solve_v2_load(xd + j);
+            const solve_v2 fs = f / solve_v2_load(bw2 + j), v = solve_v2_load(xd + j);
             const solve_v2 w = solve_v2_load(x + j) - corr * fs;
             solve_v2_store(phiF + j, f);
             solve_v2_store(phiFs + j, fs);
@@ -226,7 +226,7 @@ static void modal_prepare_responses(vbi_sim *s)
         }
         for (; j < k; j++) {
             phiF[j] = (0.0 - h0[j] * F0) - h1[j] * F1;
-            phiFs[j] = phiF[j] * ibw2[j];
+            phiFs[j] = phiF[j] / bw2[j];
             qw[j] = x[j] - corr * phiFs[j];
             qd[j] = qw[j] + be * xd[j];
             qa[j] = xdd[j] + al * xd[j] - uncorr * phiF[j];
@@ -245,7 +245,7 @@ static void modal_prepare_responses(vbi_sim *s)
     }
     int j = 0;
     for (; j + 2 <= k; j += 2) {
-        const solve_v2 f = solve_v2_load(phiF + j), fs = f * solve_v2_load(ibw2 + j), v = solve_v2_load(xd + j);
+        const solve_v2 f = solve_v2_load(phiF + j), fs = f / solve_v2_load(bw2 + j), v = solve_v2_load(xd + j);
         const solve_v2 w = solve_v2_load(x + j) - corr * fs;
         solve_v2_store(phiFs + j, fs);
         solve_v2_store(qw + j, w);
@@ -253,7 +253,7 @@ static void modal_prepare_responses(vbi_sim *s)
         solve_v2_store(qa + j, solve_v2_load(xdd + j) + al * v - uncorr * f);
     }
     for (; j < k; j++) {
-        phiFs[j] = phiF[j] * ibw2[j];
+        phiFs[j] = phiF[j] / bw2[j];
         qw[j] = x[j] - corr * phiFs[j];
         qd[j] = qw[j] + be * xd[j];
         qa[j] = xdd[j] + al * xd[j] - uncorr * phiF[j];
@@ -270,21 +270,17 @@ static void modal_prepare_responses(vbi_sim *s)
 typedef struct modal_batch {
     int cap;             /* sites the storage is for */
     int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
-                            moment or shear, load sums */
+                            moment or shear; load sums (4 per site, even) */
     int wa;              /* the acceleration lanes are the deflection lanes */
-    int *l_first, *l_n;  /* per site: its first load lane and their number */
-    int *l_q;            /* per load lane: its field (deflection..shear), -1 padding */
+    int *l_first, *l_n;  /* per site: its first load lane and their number (4 or 0) */
     double *cw, *ca;     /* k x nw, k x na: the sites' N rows, lane-minor */
     double *cd1, *cd2;   /* k x nd: Mk and Mm rows (moment) or Vk and Vm (shear) */
-    double *it;          /* n_dofs x nl: the influence rows, transposed */
-    double *base;        /* nl: a load's own-element terms (0 elsewhere) */
-    double *vs, *vd;     /* nl: the static and dynamic load sums */
+    double *it;          /* n_dofs x nl: the flexibility rows, transposed */
+    double *vs, *vd;     /* nl: the static and dynamic load sums (ks, kd per site) */
     double *w, *a, *d;   /* nw, na, nd: the dot products */
-    /* where each lane's value goes in the sites' caches (st->dyn, st->sta,
-     * st->acc), or into `spare` where nothing reads it (padding, a field
-     * not asked for) */
-    double **pw, **pa, **pd, **ps, **pv; /* deflection, acceleration, moment or
-                                            shear; static and dynamic load sums */
+    /* where each lane's value goes in the sites' caches (st->dyn, st->acc),
+     * or into `spare` where nothing reads it (padding, a field not asked for) */
+    double **pw, **pa, **pd; /* deflection, acceleration, moment or shear */
     vbi_section *dyn0, *sta0; /* per site: 0 in the fields asked for, NaN in the others */
     double spare;
 } modal_batch;
@@ -293,9 +289,9 @@ static void batch_free(modal_batch *mb)
 {
     if (!mb)
         return;
-    void *p[] = {mb->l_first, mb->l_n, mb->l_q, mb->cw, mb->ca, mb->cd1, mb->cd2,
-                 mb->it,      mb->base, mb->vs, mb->vd, mb->w,  mb->a,   mb->d,
-                 mb->pw,      mb->pa,   mb->pd, mb->ps, mb->pv, mb->dyn0, mb->sta0};
+    void *p[] = {mb->l_first, mb->l_n, mb->cw, mb->ca, mb->cd1, mb->cd2, mb->it,   mb->vs,
+                 mb->vd,      mb->w,   mb->a,  mb->d,  mb->pw,  mb->pa,  mb->pd, mb->dyn0,
+                 mb->sta0};
     for (size_t i = 0; i < sizeof p / sizeof *p; i++)
         vbi_free(p[i]);
     vbi_free(mb);
@@ -312,13 +308,11 @@ static modal_batch *batch_alloc(int n, int k, int nfe)
     mb->cap = n;
     mb->l_first = vbi_malloc((size_t)n, sizeof(int));
     mb->l_n = vbi_malloc((size_t)n, sizeof(int));
-    mb->l_q = vbi_malloc(nl, sizeof(int));
     mb->cw = vbi_malloc(kk * n1, sizeof(double));
     mb->ca = vbi_malloc(kk * n1, sizeof(double));
     mb->cd1 = vbi_malloc(kk * n1, sizeof(double));
     mb->cd2 = vbi_malloc(kk * n1, sizeof(double));
     mb->it = vbi_malloc((size_t)nfe * nl, sizeof(double));
-    mb->base = vbi_calloc(nl, sizeof(double));
     mb->vs = vbi_malloc(nl, sizeof(double));
     mb->vd = vbi_malloc(nl, sizeof(double));
     mb->w = vbi_malloc(n1, sizeof(double));
@@ -327,13 +321,11 @@ static modal_batch *batch_alloc(int n, int k, int nfe)
     mb->pw = vbi_malloc(n1, sizeof(double *));
     mb->pa = vbi_malloc(n1, sizeof(double *));
     mb->pd = vbi_malloc(n1, sizeof(double *));
-    mb->ps = vbi_malloc(nl, sizeof(double *));
-    mb->pv = vbi_malloc(nl, sizeof(double *));
     mb->dyn0 = vbi_malloc((size_t)n, sizeof(vbi_section));
     mb->sta0 = vbi_malloc((size_t)n, sizeof(vbi_section));
-    if (!mb->l_first || !mb->l_n || !mb->l_q || !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 ||
-        !mb->it || !mb->base || !mb->vs || !mb->vd || !mb->w || !mb->a || !mb->d || !mb->pw ||
-        !mb->pa || !mb->pd || !mb->ps || !mb->pv || !mb->dyn0 || !mb->sta0) {
+    if (!mb->l_first || !mb->l_n || !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 || !mb->it ||
+        !mb->vs || !mb->vd || !mb->w || !mb->a || !mb->d || !mb->pw || !mb->pa || !mb->pd ||
+        !mb->dyn0 || !mb->sta0) {
         batch_free(mb);
         return NULL;
     }
@@ -420,47 +412,22 @@ static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
     }
 }
 
-/* The load lanes: per site the fields of site_load_fields, in field order;
- * each lane's sums go to the site's static field when asked for and, with
- * the static correction, to its dynamic one when asked for. */
+/* The load lanes: the four flexibility rows (st->flex) of every site
+ * that needs load sums (site_load_fields), in row order. */
 static void batch_load_lanes(vbi_sim *s, modal_batch *mb)
 {
     const int nfe = s->b->n_dofs, ns = s->n_sites;
     int nl = 0;
     for (int i = 0; i < ns; i++) {
-        site *st = &s->sites[i];
-        const int f = st->fields, lf = site_load_fields(s, st);
         mb->l_first[i] = nl;
-        for (int q = 0; q < 4; q++)
-            if (lf & (1 << q)) {
-                mb->l_q[nl] = q;
-                mb->ps[nl] = (f >> 4) & (1 << q) ? solve_section_field_at(&st->sta, q) : &mb->spare;
-                mb->pv[nl] = s->static_correction && (f & (1 << q))
-                                 ? solve_section_field_at(&st->dyn, q)
-                                 : &mb->spare;
-                nl++;
-            }
-        mb->l_n[i] = nl - mb->l_first[i];
-    }
-    if (nl & 1) {
-        mb->l_q[nl] = -1;
-        mb->ps[nl] = mb->pv[nl] = &mb->spare;
-        nl++;
+        mb->l_n[i] = site_load_fields(s, &s->sites[i]) ? 4 : 0;
+        nl += mb->l_n[i];
     }
     mb->nl = nl;
-    for (int i = 0; i < ns; i++) {
-        const site *st = &s->sites[i];
-        for (int p = 0; p < mb->l_n[i]; p++) {
-            const double *row = st->infl + (size_t)mb->l_q[mb->l_first[i] + p] * nfe;
+    for (int i = 0; i < ns; i++)
+        for (int r = 0; r < mb->l_n[i]; r++)
             for (int g = 0; g < nfe; g++)
-                mb->it[(size_t)g * nl + mb->l_first[i] + p] = row[g];
-        }
-    }
-    if (nl > 0 && mb->l_q[nl - 1] < 0)
-        for (int g = 0; g < nfe; g++)
-            mb->it[(size_t)g * nl + nl - 1] = 0;
-    for (int l = 0; l < nl; l++)
-        mb->base[l] = 0;
+                mb->it[(size_t)g * nl + mb->l_first[i] + r] = s->sites[i].flex[(size_t)r * nfe + g];
 }
 
 /* The lane tables of the sites as they are now. */
@@ -476,10 +443,13 @@ static void batch_build(vbi_sim *s)
     s->sites_changed = 0;
 }
 
+/* The modal rows (mrow) and the flexibility rows (flex: the static part,
+ * modal_site_flex). */
 static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
 {
     st->mrow = vbi_calloc(5 * (size_t)s->k, sizeof(double));
-    if (!st->mrow)
+    st->flex = vbi_calloc(4 * (size_t)s->b->n_dofs, sizeof(double));
+    if (!st->mrow || !st->flex)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     /* the batch for every site so far, this one included */
     batch_free(s->mbatch);
@@ -490,9 +460,11 @@ static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
 }
 
 /* The section operator's rows projected on the modes: a section force of
- * the modal state is then one dot product per row. */
+ * the modal state is then one dot product per row. And K^{-1} e_g (in
+ * s->rhs) as the site's flexibility row r. */
 static void modal_site_row(vbi_sim *s, site *st, int r, int g)
 {
+    memcpy(st->flex + (size_t)r * s->b->n_dofs, s->rhs, sizeof(double) * (size_t)s->b->n_dofs);
     for (int j = 0; j < s->k; j++) {
         const double ph = s->md->phi[(size_t)j * s->md->n_dofs + g];
         st->mrow[0 * s->k + j] += st->op.N[r] * ph;
@@ -503,64 +475,100 @@ static void modal_site_row(vbi_sim *s, site *st, int r, int g)
     }
 }
 
-/* sum_j a_j b_j + c_j d_j (c, d may be NULL) in four interleaved partial
- * sums: a response is read, never fed back into the state, so its order of
- * summation is free, and four short chains of additions take a quarter of
- * the latency of one long one (the site dots were a tenth of a step). */
+/* K^{-1} F at the site element's DOFs through its flexibility rows, for the
+ * static wheel loads (ks) and their dynamic loads (kd): per row r the loads
+ * in order, each its Hermite-weighted row entries at its element's free
+ * DOFs (from 0, in DOF order) times its force, summed from 0: the sums of
+ * the build where issue 17 began (541f7ae). lanes_loads forms the same. */
+static void modal_site_flex(const vbi_sim *s, const site *st, double ks[4], double kd[4])
+{
+    const int nfe = s->b->n_dofs;
+    for (int r = 0; r < 4; r++) {
+        const double *fl = st->flex + (size_t)r * nfe;
+        double us = 0, ud = 0;
+        for (int l = 0; l < s->n_on; l++) {
+            const load_dofs *L = &s->ldofs[l];
+            double f = 0;
+            for (int i = 0; i < L->n; i++)
+                f += L->N[i] * fl[L->dof[i]];
+            us += f * s->sloads[l].force;
+            ud += f * s->loads[l].force;
+        }
+        ks[r] = us;
+        kd[r] = ud;
+    }
+}
+
+/* vbi_section_apply(b, op, d, NULL, NULL, loads, n, &v) for the fields of
+ * `fields` (VBI_SECTION_DEFLECTION..SHEAR bits), written into out (the
+ * others left as they are): with no load in the section's element its
+ * element terms written out, each sum's operations in vbi_section_apply's
+ * order (its v = a = 0 of no dv, da kept: beta v and alpha v are not
+ * folded), so each field is bitwise that; with one, vbi_section_apply
+ * itself (a wheel in the site's element: a few steps in a hundred). */
+static inline void site_section(const vbi_bridge *b, const vbi_section_op *op, const double d[4],
+                                const vbi_located_load *loads, int n, int fields, vbi_section *out)
+{
+    for (int i = 0; i < n; i++)
+        if (loads[i].element == op->element) {
+            vbi_section v;
+            vbi_section_apply(b, op, d, NULL, NULL, loads, n, &v);
+            for (int q = 0; q < 4; q++)
+                if (fields & (1 << q))
+                    *solve_section_field_at(out, q) = solve_section_field(&v, q);
+            return;
+        }
+    if (fields & VBI_SECTION_DEFLECTION) {
+        double w = 0;
+        for (int k = 0; k < 4; k++)
+            w += op->N[k] * d[k];
+        out->deflection = w;
+    }
+    if (fields & VBI_SECTION_SLOPE) {
+        double sl = 0;
+        for (int k = 0; k < 4; k++)
+            sl += op->dN[k] * d[k];
+        out->slope = sl;
+    }
+    if (fields & (VBI_SECTION_MOMENT | VBI_SECTION_SHEAR)) {
+        const double v = 0.0, a = 0.0, bv = b->rayleigh_beta * v, ma = a + b->rayleigh_alpha * v;
+        double kd[4];
+        for (int k = 0; k < 4; k++)
+            kd[k] = d[k] + bv;
+        if (fields & VBI_SECTION_MOMENT) {
+            double m = 0;
+            for (int k = 0; k < 4; k++)
+                m += op->Mk[k] * kd[k] + op->Mm[k] * ma;
+            out->moment = m;
+        }
+        if (fields & VBI_SECTION_SHEAR) {
+            double sh = 0;
+            for (int k = 0; k < 4; k++)
+                sh += op->Vk[k] * kd[k] + op->Vm[k] * ma;
+            out->shear = sh;
+        }
+    }
+}
+
+/* sum_j a_j b_j + c_j d_j (c, d may be NULL), from 0 in increasing j: the
+ * order of the site's modal sums when issue 17 began (interleaved partial
+ * sums, though shorter chains, round differently). */
 static double dot2_k(int k, const double *a, const double *b, const double *c, const double *d)
 {
-    double p0 = 0, p1 = 0, p2 = 0, p3 = 0;
-    int j = 0;
-    if (c) {
-        for (; j + 4 <= k; j += 4) {
-            p0 += a[j] * b[j] + c[j] * d[j];
-            p1 += a[j + 1] * b[j + 1] + c[j + 1] * d[j + 1];
-            p2 += a[j + 2] * b[j + 2] + c[j + 2] * d[j + 2];
-            p3 += a[j + 3] * b[j + 3] + c[j + 3] * d[j + 3];
-        }
-        for (; j < k; j++)
-            p0 += a[j] * b[j] + c[j] * d[j];
-    } else {
-        for (; j + 4 <= k; j += 4) {
-            p0 += a[j] * b[j];
-            p1 += a[j + 1] * b[j + 1];
-            p2 += a[j + 2] * b[j + 2];
-            p3 += a[j + 3] * b[j + 3];
-        }
-        for (; j < k; j++)
-            p0 += a[j] * b[j];
-    }
-    return (p0 + p1) + (p2 + p3);
+    double p = 0;
+    if (c)
+        for (int j = 0; j < k; j++)
+            p += a[j] * b[j] + c[j] * d[j];
+    else
+        for (int j = 0; j < k; j++)
+            p += a[j] * b[j];
+    return p;
 }
 
-/* a . b and a . c at once (one pass over a), each summed as dot2_k(k, a,
- * b, NULL, NULL) sums it, so each is bitwise that. */
-static void dot_pair_k(int k, const double *a, const double *b, const double *c, double *ab,
-                       double *ac)
-{
-    double p0 = 0, p1 = 0, p2 = 0, p3 = 0, q0 = 0, q1 = 0, q2 = 0, q3 = 0;
-    int j = 0;
-    for (; j + 4 <= k; j += 4) {
-        p0 += a[j] * b[j];
-        p1 += a[j + 1] * b[j + 1];
-        p2 += a[j + 2] * b[j + 2];
-        p3 += a[j + 3] * b[j + 3];
-        q0 += a[j] * c[j];
-        q1 += a[j + 1] * c[j + 1];
-        q2 += a[j + 2] * c[j + 2];
-        q3 += a[j + 3] * c[j + 3];
-    }
-    for (; j < k; j++) {
-        p0 += a[j] * b[j];
-        q0 += a[j] * c[j];
-    }
-    *ab = (p0 + p1) + (p2 + p3);
-    *ac = (q0 + q1) + (q2 + q3);
-}
-
-/* The fields the site asks for (st->fields): the corrected path adds the
- * static part K^{-1}F at the section (solve_site_loads, with the loads' own
- * terms; zero with no wheel on the bridge); both add the modal rows dotted
+/* The fields the site asks for (st->fields): the static part K^{-1}F at the
+ * section from the flexibility rows (modal_site_flex, then site_section
+ * with the loads' own terms; the corrected path's dynamic part likewise,
+ * 0 uncorrected), as when issue 17 began; both add the modal rows dotted
  * with the step's shared vectors (qw, qd, qa): the deflection and
  * acceleration everywhere, the moment away from a support and the shear at
  * one. The slope has no modal row (only the correction's). */
@@ -568,52 +576,37 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
                                 double *acc)
 {
     const int f = st->fields, k = s->k, corr = s->static_correction;
-    const int load_fields = ((f >> 4) | (corr ? f : 0)) & 15;
-    dyn->deflection = dyn->moment = dyn->shear = dyn->slope = 0;
-    if (s->n_on > 0)
-        solve_site_loads(s, st, load_fields, sta, corr ? dyn : NULL);
-    else /* what solve_site_loads gives for no load */
-        sta->deflection = sta->slope = sta->moment = sta->shear = 0;
+    double ks[4], kd[4];
+    *dyn = section_template(f);
+    *sta = section_template(f >> 4);
+    if (site_load_fields(s, st)) {
+        modal_site_flex(s, st, ks, kd);
+        site_section(s->b, &st->op, ks, s->sloads, s->n_on, (f >> 4) & 15, sta);
+        if (corr)
+            site_section(s->b, &st->op, kd, s->loads, s->n_on, f & 15, dyn);
+    }
     const double *rn = st->mrow, *rmk = rn + k, *rmm = rn + 2 * k, *rvk = rn + 3 * k,
                  *rvm = rn + 4 * k;
-    const int want_w = f & VBI_SECTION_DEFLECTION, want_a = f & VBI_SECTION_ACCELERATION;
-    double w = 0, a = NAN;
-    if (want_w && want_a)
-        dot_pair_k(k, rn, s->qw, s->xdd, &w, &a);
-    else if (want_w)
-        w = dot2_k(k, rn, s->qw, NULL, NULL);
-    else if (want_a)
-        a = dot2_k(k, rn, s->xdd, NULL, NULL);
-    if (want_w)
-        dyn->deflection += w;
-    *acc = a;
+    if (f & VBI_SECTION_DEFLECTION)
+        dyn->deflection += dot2_k(k, rn, s->qw, NULL, NULL);
+    *acc = f & VBI_SECTION_ACCELERATION ? dot2_k(k, rn, s->xdd, NULL, NULL) : NAN;
     if (st->is_support && (f & VBI_SECTION_SHEAR))
         dyn->shear += dot2_k(k, rvk, s->qd, rvm, s->qa);
     if (!st->is_support && (f & VBI_SECTION_MOMENT))
         dyn->moment += dot2_k(k, rmk, s->qd, rmm, s->qa);
-    solve_section_unasked(dyn, f);
-    solve_section_unasked(sta, f >> 4);
 }
 
 /* out[l] = sum_j c_l[j] b[j] for the n lanes (batch_lane's layout), two
  * at a time, each lane summed as dot2_k(k, row, b, NULL, NULL) sums it
- * (four partial sums over j mod 4, the tail into the first, then
- * (p0 + p1) + (p2 + p3)). */
+ * (from 0 in increasing j). */
 static void lanes_dot(int k, int n, const double *c, const double *b, double *out)
 {
     for (int l = 0; l < n; l += 2) {
         const double *cl = c + (size_t)l * k;
-        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
-        int j = 0;
-        for (; j + 4 <= k; j += 4, cl += 8) {
-            p0 += solve_v2_load(cl) * b[j];
-            p1 += solve_v2_load(cl + 2) * b[j + 1];
-            p2 += solve_v2_load(cl + 4) * b[j + 2];
-            p3 += solve_v2_load(cl + 6) * b[j + 3];
-        }
-        for (; j < k; j++, cl += 2)
-            p0 += solve_v2_load(cl) * b[j];
-        solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
+        solve_v2 p = {0, 0};
+        for (int j = 0; j < k; j++, cl += 2)
+            p += solve_v2_load(cl) * b[j];
+        solve_v2_store(out + l, p);
     }
 }
 
@@ -623,27 +616,14 @@ static void lanes_dot_pair(int k, int n, const double *c, const double *b, const
 {
     for (int l = 0; l < n; l += 2) {
         const double *cl = c + (size_t)l * k;
-        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0, q0 = p0, q1 = p0, q2 = p0, q3 = p0;
-        int j = 0;
-        for (; j + 4 <= k; j += 4, cl += 8) {
-            const solve_v2 c0 = solve_v2_load(cl), c1 = solve_v2_load(cl + 2),
-                           c2 = solve_v2_load(cl + 4), c3 = solve_v2_load(cl + 6);
-            p0 += c0 * b[j];
-            p1 += c1 * b[j + 1];
-            p2 += c2 * b[j + 2];
-            p3 += c3 * b[j + 3];
-            q0 += c0 * d[j];
-            q1 += c1 * d[j + 1];
-            q2 += c2 * d[j + 2];
-            q3 += c3 * d[j + 3];
-        }
-        for (; j < k; j++, cl += 2) {
+        solve_v2 p = {0, 0}, q = p;
+        for (int j = 0; j < k; j++, cl += 2) {
             const solve_v2 c0 = solve_v2_load(cl);
-            p0 += c0 * b[j];
-            q0 += c0 * d[j];
+            p += c0 * b[j];
+            q += c0 * d[j];
         }
-        solve_v2_store(outb + l, (p0 + p1) + (p2 + p3));
-        solve_v2_store(outd + l, (q0 + q1) + (q2 + q3));
+        solve_v2_store(outb + l, p);
+        solve_v2_store(outd + l, q);
     }
 }
 
@@ -653,23 +633,16 @@ static void lanes_dot2(int k, int n, const double *c1, const double *b, const do
 {
     for (int l = 0; l < n; l += 2) {
         const double *e = c1 + (size_t)l * k, *f = c2 + (size_t)l * k;
-        solve_v2 p0 = {0, 0}, p1 = p0, p2 = p0, p3 = p0;
-        int j = 0;
-        for (; j + 4 <= k; j += 4, e += 8, f += 8) {
-            p0 += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
-            p1 += solve_v2_load(e + 2) * b[j + 1] + solve_v2_load(f + 2) * d[j + 1];
-            p2 += solve_v2_load(e + 4) * b[j + 2] + solve_v2_load(f + 4) * d[j + 2];
-            p3 += solve_v2_load(e + 6) * b[j + 3] + solve_v2_load(f + 6) * d[j + 3];
-        }
-        for (; j < k; j++, e += 2, f += 2)
-            p0 += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
-        solve_v2_store(out + l, (p0 + p1) + (p2 + p3));
+        solve_v2 p = {0, 0};
+        for (int j = 0; j < k; j++, e += 2, f += 2)
+            p += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
+        solve_v2_store(out + l, p);
     }
 }
 
-/* The load sums of every load lane, the loads in order: per load
- * g = own + sum_i N_i row[dof_i] (from 0, in DOF order), then
- * vs += g F0, vd += g F, each lane as solve_site_loads forms its field. */
+/* The load sums of every load lane (the sites' flexibility rows), the loads
+ * in order: per load f = sum_i N_i row[dof_i] (from 0, in DOF order), then
+ * vs += f F0, vd += f F, each lane as modal_site_flex forms its sums. */
 static void lanes_loads(vbi_sim *s, modal_batch *mb)
 {
     const int nl = mb->nl;
@@ -677,21 +650,6 @@ static void lanes_loads(vbi_sim *s, modal_batch *mb)
         mb->vs[l] = mb->vd[l] = 0;
     for (int l = 0; l < s->n_on; l++) {
         const load_dofs *L = &s->ldofs[l];
-        /* the sites in the load's element: its own-element terms */
-        int own = 0;
-        for (int i = 0; i < s->n_sites; i++) {
-            const site *st = &s->sites[i];
-            if (st->element != s->sloads[l].element || !mb->l_n[i])
-                continue;
-            vbi_located_load unit = s->sloads[l];
-            const double zero[4] = {0, 0, 0, 0};
-            vbi_section o;
-            unit.force = 1;
-            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &o);
-            for (int p = 0; p < mb->l_n[i]; p++)
-                mb->base[mb->l_first[i] + p] = solve_section_field(&o, mb->l_q[mb->l_first[i] + p]);
-            own = 1;
-        }
         const double F0 = s->sloads[l].force, F = s->loads[l].force;
         if (L->n == 4) { /* an interior element: the four terms written out */
             const double *r0 = mb->it + (size_t)L->dof[0] * nl,
@@ -705,23 +663,18 @@ static void lanes_loads(vbi_sim *s, modal_batch *mb)
                 f += solve_v2_load(r1 + q) * N1;
                 f += solve_v2_load(r2 + q) * N2;
                 f += solve_v2_load(r3 + q) * N3;
-                const solve_v2 g = solve_v2_load(mb->base + q) + f;
-                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + g * F0);
-                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + g * F);
+                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + f * F0);
+                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + f * F);
             }
         } else {
             for (int q = 0; q < nl; q += 2) {
                 solve_v2 f = {0, 0};
                 for (int i = 0; i < L->n; i++)
                     f += solve_v2_load(mb->it + (size_t)L->dof[i] * nl + q) * L->N[i];
-                const solve_v2 g = solve_v2_load(mb->base + q) + f;
-                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + g * F0);
-                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + g * F);
+                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + f * F0);
+                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + f * F);
             }
         }
-        if (own)
-            for (int q = 0; q < nl; q++)
-                mb->base[q] = 0;
     }
 }
 
@@ -736,7 +689,7 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
         return;
     if (s->sites_changed)
         batch_build(s);
-    const int k = s->k, loaded = s->n_on > 0;
+    const int k = s->k, loaded = s->n_on > 0, corr = s->static_correction;
     if (loaded)
         lanes_loads(s, mb);
     if (mb->wa)
@@ -747,20 +700,22 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
     }
     lanes_dot2(k, mb->nd, mb->cd1, s->qd, mb->cd2, s->qa, mb->d);
     /* each site's response as modal_site_response assembles it: the
-     * fields asked for from 0 (NaN in the others), the load sums stored,
-     * the modal dots added to them */
+     * fields asked for from 0 (NaN in the others), the static parts from
+     * the load sums, the modal dots added to them */
     for (int i = 0; i < s->n_sites; i++) {
         site *st = &s->sites[i];
         st->dyn = mb->dyn0[i];
         st->sta = mb->sta0[i];
         st->acc = NAN;
         st->step = s->step;
-    }
-    if (loaded)
-        for (int l = 0; l < mb->nl; l++) {
-            *mb->ps[l] = mb->vs[l];
-            *mb->pv[l] = mb->vd[l];
+        if (loaded && mb->l_n[i]) {
+            const int f = st->fields;
+            const double *ks = mb->vs + mb->l_first[i], *kd = mb->vd + mb->l_first[i];
+            site_section(s->b, &st->op, ks, s->sloads, s->n_on, (f >> 4) & 15, &st->sta);
+            if (corr)
+                site_section(s->b, &st->op, kd, s->loads, s->n_on, f & 15, &st->dyn);
         }
+    }
     for (int l = 0; l < mb->nw; l++)
         *mb->pw[l] += mb->w[l];
     for (int l = 0; l < mb->na; l++)
