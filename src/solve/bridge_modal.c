@@ -30,7 +30,7 @@ static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
         const double w = s->md->omega[j];
         /* phi^T C phi = alpha + beta w^2 = 2 xi w for Rayleigh damping */
         s->bw2[j] = w * w;
-        s->ibw2[j] = 1 / (w * w); /* the free step's Omega^-2 (of no load: f * ibw2 = +0 = f / bw2) */
+        s->ibw2[j] = 1 / (w * w); /* the free step's: f * ibw2 = +0 = f / bw2 for f = +0 */
         s->b2xw[j] = b->rayleigh_alpha + b->rayleigh_beta * w * w;
         s->bdiag[j] = w * w + s->a1 * s->b2xw[j] + s->a0;
     }
@@ -196,7 +196,9 @@ static vbi_status modal_initial_acceleration(vbi_sim *s, vbi_error *err)
 
 /* qw: displacement, qd: displacement + beta velocity, qa: acceleration +
  * alpha velocity (C = alpha M + beta K), less the static part of the kept
- * modes when corrected, or less Phi^T F (pure superposition) when not. */
+ * modes when corrected, or less Phi^T F (pure superposition) when not.
+ * Omega^-2 Phi^T F is phiF / bw2, a quotient as when issue 17 began (the
+ * product by 1 / bw2 rounds differently). */
 static void modal_prepare_responses(vbi_sim *s)
 {
     const int k = s->k;

@@ -35,7 +35,7 @@ typedef struct site {
     double *infl;
     int fields;     /* VBI_SECTION_* bits computed */
     int restricted; /* vbi_sim_site_restrict has been called */
-    double *flex;   /* fem: 4 x n_dofs, K^{-1} e_g for the element's DOFs g (0: restrained) */
+    double *flex;   /* 4 x n_dofs, K^{-1} e_g for the element's DOFs g (0: restrained) */
     double *mrow;   /* modal: 5 x k rows, each mode's deflection (N), moment (Mk, Mm) and
                        shear (Vk, Vm) coefficients at this section: row . q */
     long step;      /* step of the cached response, -1 none */
