@@ -24,8 +24,7 @@
 #include "vbi/study.h"
 #include "vbi/vehicle.h"
 
-/* the stepper's internals: its plain path (shortcuts_are_bitwise) and the
- * two forms of the site-load sums (site_loads_both_forms) */
+/* the stepper's internals: its plain path (shortcuts_are_bitwise) */
 #include "solve/sim_internal.h"
 
 static const double PI = 3.14159265358979323846;
@@ -1221,75 +1220,6 @@ static void fem_step_is_lapacks(void)
     same_on_path("@configs/concrete_short_span.json", fem, 2);
 }
 
-/* The site-load sums field by field in registers (solve_site_loads, up to
- * SOLVE_OWN_LOADS loads in a site's element) and in their plain form
- * (solve_site_loads_many) are the same sums in the same order: bitwise
- * equal at every step and site, every field, for a train of twelve forces
- * 0.25 m apart on 3.53 m elements (so up to twelve loads share a site's
- * element and the register form hands over to the plain one), on both
- * paths. */
-static void site_loads_both_forms(void)
-{
-    const char *solvers[2] = {"fem", "modal"};
-    for (int k = 0; k < 2; k++) {
-        char json[4096], axles[2048] = "";
-        for (int a = 0; a < 12; a++) {
-            char one[96];
-            snprintf(one, sizeof one, "%s{\"x\": %.17g, \"load\": %d}", a ? ", " : "",
-                     0.25 * a, 41000 + 1700 * a);
-            strncat(axles, one, sizeof axles - strlen(axles) - 1);
-        }
-        snprintf(json, sizeof json,
-                 "{\"bridge\": {\"spans\": [21.2], \"elements_per_span\": 6, \"EI\": "
-                 "1.7e10, \"mass_per_length\": 3100}, \"vehicle\": {\"speed_kmh\": 57, "
-                 "\"start\": 0.4, \"axles\": [%s]}, \"analysis\": {\"dt\": 0.002, "
-                 "\"solver\": \"%s\", \"modes\": 9, \"free_vibration\": 0}}",
-                 axles, solvers[k]);
-        vbi_error err = {VBI_OK, ""};
-        vbi_doc *doc = NULL;
-        vbi_case c;
-        memset(&c, 0, sizeof c);
-        vbi_status st = vbi_doc_parse(json, "case.json", ".", &doc, &err);
-        if (!st)
-            st = vbi_doc_to_case(doc, &c, &err);
-        vbi_doc_destroy(doc);
-        vbi_sim *s = NULL;
-        if (!st)
-            st = vbi_sim_create(&c, NULL, NULL, &s, &err);
-        if (st)
-            fprintf(stderr, "%s\n", err.msg);
-        CHECK_INT(st, VBI_OK);
-        const double xs[4] = {1.95, 7.0667, 9.1, 14.75};
-        int ids[4];
-        for (int i = 0; !st && i < 4; i++)
-            st = vbi_sim_add_site(s, xs[i], -1, &ids[i], &err);
-        int most = 0, steps = 0, same = 1;
-        while (!st && vbi_sim_vehicles_on(s)) {
-            st = vbi_sim_step(s, 1, &err);
-            steps++;
-            for (int i = 0; !st && i < 4; i++) {
-                const site *si = &s->sites[ids[i]];
-                int in_element = 0;
-                for (int l = 0; l < s->n_on; l++)
-                    in_element += s->sloads[l].element == si->element;
-                most = in_element > most ? in_element : most;
-                vbi_section a[2], b[2];
-                memset(a, 0, sizeof a);
-                memset(b, 0, sizeof b);
-                solve_site_loads(s, si, 15, &a[0], &a[1]);
-                solve_site_loads_many(s, si, 15, &b[0], &b[1]);
-                same &= !memcmp(a, b, sizeof a);
-            }
-        }
-        CHECK_INT(st, VBI_OK);
-        CHECK(steps > 500);
-        CHECK(most > SOLVE_OWN_LOADS); /* both forms were taken */
-        CHECK(same);
-        vbi_sim_destroy(s);
-        vbi_case_free(&c);
-    }
-}
-
 /* Every allocation of vbi_model_create and of vbi_run failing in turn: each
  * returns VBI_ENOMEM cleanly (ASan in make sanitize checks for leaks). */
 static void allocation_failures(void)
@@ -1553,6 +1483,5 @@ int main(void)
     RUN(minus_x_mirrors_plus_x);
     RUN(meeting_forces_superpose);
     RUN(shortcuts_are_bitwise);
-    RUN(site_loads_both_forms);
     return harness_finish();
 }

@@ -493,8 +493,8 @@ static void fem_site_flex(const vbi_sim *s, const site *st, double ks[4])
 
 /* The static section is the section operator applied to K^{-1} F at the
  * element's DOFs plus the own element's load terms (vbi_section_apply), as
- * when issue 17 began: the influence rows of solve_site_loads (the operator
- * applied to the flexibility rows once) round differently. */
+ * when issue 17 began (influence rows, the operator applied to the
+ * flexibility rows once, rounded differently). */
 static void fem_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_section *sta,
                               double *acc)
 {

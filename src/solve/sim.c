@@ -49,7 +49,6 @@ void vbi_sim_destroy(vbi_sim *s)
         vbi_free(vec[i]);
     if (s->sites)
         for (int i = 0; i < s->n_sites; i++) {
-            vbi_free(s->sites[i].infl);
             vbi_free(s->sites[i].mrow);
             vbi_free(s->sites[i].flex);
         }
@@ -638,15 +637,11 @@ static vbi_status add_site(vbi_sim *s, double x, int side, int is_support, int *
     s->n_sites++; /* from here on destroy frees it */
     s->sites_changed = 1;
     const int nfe = s->b->n_dofs; /* the flexibility rows live in FE DOFs on both paths */
-    st->infl = vbi_calloc(4 * (size_t)nfe, sizeof(double));
-    if (!st->infl)
-        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     vbi_status e = s->ops->site_setup(s, st, err);
     if (e)
         return e;
-    /* K symmetric: row r of K^{-1} at the element's DOF g is K^{-1} e_g; the
-     * section operator's rows combine the four into the influence rows */
-    const double *op_row[4] = {st->op.N, st->op.dN, st->op.Mk, st->op.Vk};
+    /* K symmetric: row r of K^{-1} at the element's DOF g is K^{-1} e_g,
+     * the flexibility row the bridge keeps (site_row) */
     for (int r = 0; r < 4; r++) {
         const int g = loc.dofs[r];
         if (g < 0)
@@ -655,12 +650,6 @@ static vbi_status add_site(vbi_sim *s, double x, int side, int is_support, int *
         s->rhs[g] = 1;
         LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'U', nfe, s->b->kd, 1, s->b->K_chol, s->b->kd + 1,
                             s->rhs, nfe);
-        for (int q = 0; q < 4; q++) {
-            double *row = st->infl + (size_t)q * nfe;
-            const double c = op_row[q][r];
-            for (int i = 0; i < nfe; i++)
-                row[i] += c * s->rhs[i];
-        }
         s->ops->site_row(s, st, r, g);
     }
     *id = s->n_sites - 1;

@@ -27,12 +27,6 @@ typedef struct site {
     int is_support;
     double N[4];
     vbi_section_op op;
-    /* 4 x n_dofs (FE): the static deflection, slope, moment and shear at
-     * this section under a unit force at each FE DOF (the section operator's
-     * rows applied to the rows K^{-1} e_{dof_i} of the element's DOFs, zero
-     * for a restrained one): K^{-1} F at the section, for any loads F, is a
-     * dot product per field and load */
-    double *infl;
     int fields;     /* VBI_SECTION_* bits computed */
     int restricted; /* vbi_sim_site_restrict has been called */
     double *flex;   /* 4 x n_dofs, K^{-1} e_g for the element's DOFs g (0: restrained) */
@@ -225,18 +219,6 @@ static inline int solve_first_live(const vbi_sim *s) { return s->bridge_live ? 0
 void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, vbi_section *sta,
                           double *acc);
 
-/* The static response at a site of the on-bridge wheel loads: their static
- * loads into sta and, when dyn is not NULL, their dynamic loads into dyn,
- * for the fields in `load_fields` (VBI_SECTION_DEFLECTION..SHEAR bits; the
- * others are left as they are). Per load: the influence rows at its
- * element's DOFs (Hermite-weighted) and, for a load in the site's own
- * element, its fixed-end forces, its statics on the segment and its clamped
- * bubble (vbi_section_apply of a unit load). Per field q the sums are
- *   g_l = own_l,q + sum_i N_i row_q[dof_i]  (from 0, in DOF order),
- *   sta_q = sum_l g_l F0_l,  dyn_q = sum_l g_l F_l  (from 0, in load order).
- * solve_site_loads_many is the plain form (any number of loads in the
- * site's element); solve_site_loads the same sums field by field in
- * registers. Inline: both bridges call it per site and step. */
 /* Field q of a section (VBI_SECTION_DEFLECTION..SHEAR order: deflection,
  * slope, moment, shear), to read or to write. */
 static inline double solve_section_field(const vbi_section *v, int q)
@@ -247,98 +229,6 @@ static inline double solve_section_field(const vbi_section *v, int q)
 static inline double *solve_section_field_at(vbi_section *v, int q)
 {
     return q == 0 ? &v->deflection : q == 1 ? &v->slope : q == 2 ? &v->moment : &v->shear;
-}
-
-static inline void solve_site_loads_many(const vbi_sim *s, const site *st, int load_fields,
-                                         vbi_section *sta, vbi_section *dyn)
-{
-    const int nfe = s->b->n_dofs;
-    double vs[4] = {0, 0, 0, 0}, vd[4] = {0, 0, 0, 0};
-    for (int l = 0; l < s->n_on; l++) {
-        const load_dofs *L = &s->ldofs[l];
-        double g[4] = {0, 0, 0, 0};
-        if (s->sloads[l].element == st->element) {
-            vbi_located_load unit = s->sloads[l];
-            vbi_section own;
-            const double zero[4] = {0, 0, 0, 0};
-            unit.force = 1;
-            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &own);
-            g[0] = own.deflection;
-            g[1] = own.slope;
-            g[2] = own.moment;
-            g[3] = own.shear;
-        }
-        for (int q = 0; q < 4; q++) {
-            if (!(load_fields & (1 << q)))
-                continue;
-            const double *row = st->infl + (size_t)q * nfe;
-            double f = 0;
-            for (int i = 0; i < L->n; i++)
-                f += L->N[i] * row[L->dof[i]];
-            g[q] += f;
-            vs[q] += g[q] * s->sloads[l].force;
-            vd[q] += g[q] * s->loads[l].force;
-        }
-    }
-    for (int q = 0; q < 4; q++)
-        if (load_fields & (1 << q)) {
-            *solve_section_field_at(sta, q) = vs[q];
-            if (dyn)
-                *solve_section_field_at(dyn, q) = vd[q];
-        }
-}
-
-#define SOLVE_OWN_LOADS 8 /* loads in a site's own element handled on the fast path */
-
-static inline void solve_site_loads(const vbi_sim *s, const site *st, int load_fields,
-                                    vbi_section *sta, vbi_section *dyn)
-{
-    const int nfe = s->b->n_dofs;
-    /* the own-element terms of the loads in the site's element (a unit
-     * load's fixed-end forces, statics and bubble), once for every field */
-    vbi_section own[SOLVE_OWN_LOADS];
-    int n_own = 0;
-    for (int l = 0; l < s->n_on; l++)
-        if (s->sloads[l].element == st->element) {
-            if (n_own == SOLVE_OWN_LOADS) {
-                solve_site_loads_many(s, st, load_fields, sta, dyn);
-                return;
-            }
-            vbi_located_load unit = s->sloads[l];
-            const double zero[4] = {0, 0, 0, 0};
-            unit.force = 1;
-            vbi_section_apply(s->b, &st->op, zero, NULL, NULL, &unit, 1, &own[n_own++]);
-        }
-    /* field by field, the loads in order: each sum as solve_site_loads_many
-     * forms it, in registers */
-    for (int q = 0; q < 4; q++) {
-        if (!(load_fields & (1 << q)))
-            continue;
-        const double *row = st->infl + (size_t)q * nfe;
-        double vs = 0, vd = 0;
-        int o = 0;
-        for (int l = 0; l < s->n_on; l++) {
-            const load_dofs *L = &s->ldofs[l];
-            double f = 0;
-            if (L->n == 4) {
-                f += L->N[0] * row[L->dof[0]];
-                f += L->N[1] * row[L->dof[1]];
-                f += L->N[2] * row[L->dof[2]];
-                f += L->N[3] * row[L->dof[3]];
-            } else {
-                for (int i = 0; i < L->n; i++)
-                    f += L->N[i] * row[L->dof[i]];
-            }
-            const double base =
-                s->sloads[l].element == st->element ? solve_section_field(&own[o++], q) : 0.0;
-            const double g = base + f;
-            vs += g * s->sloads[l].force;
-            vd += g * s->loads[l].force;
-        }
-        *solve_section_field_at(sta, q) = vs;
-        if (dyn)
-            *solve_section_field_at(dyn, q) = vd;
-    }
 }
 
 /* NaN in the fields of a response not in `fields` (bits 0..3 of one sign). */
