@@ -32,7 +32,11 @@ ifeq ($(VBI_WERROR),1)
 WARN += -Werror
 endif
 DATADIR   := $(PREFIX)/share/vbi
-CFLAGS_ALL := -std=c11 $(OPT) -g $(WARN) -fopenmp -D_POSIX_C_SOURCE=200809L \
+# -ffp-contract=off: no fused multiply-adds the source does not write. The
+# solver's fast paths are bitwise their plain forms and the results those of
+# earlier builds only while every product is rounded before its sum (GCC's
+# default under -std=c11; Clang's default contracts).
+CFLAGS_ALL := -std=c11 $(OPT) -g $(WARN) -ffp-contract=off -fopenmp -D_POSIX_C_SOURCE=200809L \
               -DVBI_VERSION_STRING='"$(VERSION)"' \
               -Iinclude -Isrc $(PKG_CFLAGS) \
               $(EXTRA_CFLAGS)

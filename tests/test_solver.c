@@ -917,6 +917,23 @@ static void coarse_bridge_has_fewer_modes(void)
     CHECK_INT(run_json(json, NULL, &r, &err), VBI_EINVAL);
     CHECK_STR_CONTAINS(err.msg,
                        "analysis.modes: 5 modes asked for, but the bridge model has only 4 DOFs");
+    /* a caller's own count beyond the model is refused too, not cut down
+     * to the model's DOFs */
+    vbi_case c;
+    vbi_doc *doc = NULL;
+    memset(&c, 0, sizeof c);
+    CHECK_INT(vbi_doc_parse(json, "case.json", ".", &doc, &err), VBI_OK);
+    CHECK_INT(vbi_doc_to_case(doc, &c, &err), VBI_OK);
+    vbi_model *m = NULL;
+    CHECK_INT(vbi_model_create(&c.bridge, 5, 0, &m, &err), VBI_EINVAL);
+    CHECK(m == NULL);
+    CHECK_INT(vbi_model_create(&c.bridge, 3, 0, &m, &err), VBI_OK);
+    if (m) {
+        CHECK_INT(vbi_model_modes(m)->count, 4); /* the floor: every mode it has */
+        vbi_model_destroy(m);
+    }
+    vbi_case_free(&c);
+    vbi_doc_destroy(doc);
 }
 
 static void error_too_many_steps(void)

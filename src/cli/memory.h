@@ -9,7 +9,12 @@
  * pages come back fresh and each costs a first-touch page fault again (about
  * 3 us on the reference machine): 21 of the seed set-up's 310 faults. A
  * command is a short-lived process whose peak memory is what it needs
- * anyway, so it keeps freed memory for reuse (up to 64 MiB at the top). */
+ * anyway, so it keeps freed memory for reuse (up to 64 MiB at the top).
+ * Setting M_TRIM_THRESHOLD also freezes glibc's dynamic mmap threshold at
+ * its 128 kB start (mallopt(3), NOTES), so every later block of 128 kB or
+ * more (a scan's per-case arrays) would be a fresh mmap and fault in anew:
+ * the mmap threshold is set too, to 32 MiB, which glibc's dynamic rule
+ * would otherwise reach by itself (its cap on 64-bit). */
 #ifndef VBI_CLI_MEMORY_H
 #define VBI_CLI_MEMORY_H
 
@@ -21,6 +26,7 @@ static inline void cli_keep_freed_memory(void)
 {
 #ifdef __GLIBC__
     mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
 }
 

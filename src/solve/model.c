@@ -33,9 +33,8 @@ vbi_status vbi_model_create(const vbi_bridge_params *p, int min_modes, double f_
     const int n = m->bridge->n_dofs;
     /* min_modes is what the caller needs; the reported frequencies only ask
      * for as many as the model has */
-    int need = min_modes;
-    if (need < VBI_REPORTED_MODES)
-        need = VBI_REPORTED_MODES < n ? VBI_REPORTED_MODES : n;
+    const int floor_modes = VBI_REPORTED_MODES < n ? VBI_REPORTED_MODES : n;
+    int need = min_modes > floor_modes ? min_modes : floor_modes;
     if (need < p->damping_modes[0])
         need = p->damping_modes[0];
     if (need < p->damping_modes[1])
