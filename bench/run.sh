@@ -40,7 +40,9 @@ awk -v prevfile="$prev" '
     }
     $1 == "figure:" {
         name = $2; v = $3 + 0; unit = $4; op = $6; g = $7 + 0
-        met = (op == "<=") ? (v <= g) : (op == ">=") ? (v >= g) : 0
+        # a figure that is no number (nan: nothing qualified) meets nothing
+        num = ($3 ~ /^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$/)
+        met = !num ? 0 : (op == "<=") ? (v <= g) : (op == ">=") ? (v >= g) : 0
         printf "  %-36s %14s %12s %-8s %14s\n", name, $3 " " unit, op " " $7,
                met ? "met" : "NOT met", (name in last) ? last[name] : "-"
     }' "$figures"
