@@ -30,17 +30,6 @@ static int n_names;
 static unsigned flags[MAX_FLAGS][3];
 static int n_flags;
 
-static int is_even_7smooth(size_t n)
-{
-    if (n == 0 || n % 2 != 0)
-        return 0;
-    static const size_t primes[] = {2, 3, 5, 7};
-    for (int i = 0; i < 4; i++)
-        while (n % primes[i] == 0)
-            n /= primes[i];
-    return n == 1;
-}
-
 static int name_index(const char *s)
 {
     for (int i = 0; i < n_names; i++)
@@ -86,7 +75,7 @@ int main(int argc, char **argv)
     size_t *lengths = malloc(n_max * sizeof *lengths), *first = malloc(n_max * sizeof *first);
     size_t n_lengths = 0, n_entries = 0;
     for (size_t n = 16; n <= n_max && lengths && first; n++) {
-        if (!is_even_7smooth(n))
+        if (!vbi_road_is_even_7smooth(n))
             continue;
         fftw_forget_wisdom();
         fftw_plan p = fftw_plan_dft_c2r_1d((int)n, (fftw_complex *)in, res,

@@ -30,6 +30,19 @@ typedef struct {
     size_t first; /* its first entry; the next length's first ends them */
 } vbi_road_wisdom_length;
 
+/* Whether n is an even 7-smooth number (2^a 3^b 5^c 7^d, a >= 1): the
+ * lengths the synthesis uses, so the lengths the table holds. */
+static inline int vbi_road_is_even_7smooth(size_t n)
+{
+    if (n == 0 || n % 2 != 0)
+        return 0;
+    static const size_t primes[] = {2, 3, 5, 7};
+    for (int i = 0; i < 4; i++)
+        while (n % primes[i] == 0)
+            n /= primes[i];
+    return n == 1;
+}
+
 /* vbi_road_wisdom_n_lengths lengths in increasing order, then a sentinel */
 extern const vbi_road_wisdom_length vbi_road_wisdom_lengths[];
 extern const size_t vbi_road_wisdom_n_lengths;

@@ -37,6 +37,7 @@
 #include "common/alloc.h"
 #include "common/rng.h"
 #include "road/road_internal.h"
+#include "road/road_wisdom.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -51,17 +52,6 @@ double vbi_road_psd_integral(double gd_n0, double waviness, double lo, double hi
     const double t = (1.0 - waviness) * L;
     const double e = (t == 0.0) ? 1.0 : expm1(t) / t;
     return gd_n0 * VBI_ISO_N0 * exp((1.0 - waviness) * log(a)) * L * e;
-}
-
-static int is_even_7smooth(size_t n)
-{
-    if (n == 0 || n % 2 != 0)
-        return 0;
-    static const size_t primes[] = {2, 3, 5, 7};
-    for (int i = 0; i < 4; i++)
-        while (n % primes[i] == 0)
-            n /= primes[i];
-    return n == 1;
 }
 
 size_t vbi_road_fft_length(size_t n_grid, double dx, double n_low)
@@ -88,7 +78,7 @@ size_t vbi_road_fft_length(size_t n_grid, double dx, double n_low)
         n = 16;
     /* 7-smooth numbers are dense (the next one is at most 2 % above n for
      * n >= 10^4), so this loop is short. */
-    while (!is_even_7smooth(n))
+    while (!vbi_road_is_even_7smooth(n))
         n++;
     return n <= VBI_ROAD_MAX_SAMPLES ? n : 0;
 }
