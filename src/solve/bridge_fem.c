@@ -471,26 +471,6 @@ static void fem_site_row(vbi_sim *s, site *st, int r, int g)
     memcpy(st->flex + (size_t)r * s->nb, s->rhs, sizeof(double) * (size_t)s->nb);
 }
 
-/* ks = K^{-1} F at the site element's DOFs for the on-bridge static wheel
- * loads, through the flexibility rows: per row r the loads in order, each
- * its Hermite-weighted row entries at its element's free DOFs (from 0, in
- * DOF order) times its force, summed from 0. */
-static void fem_site_flex(const vbi_sim *s, const site *st, double ks[4])
-{
-    for (int r = 0; r < 4; r++) {
-        const double *fl = st->flex + (size_t)r * s->nb;
-        double us = 0;
-        for (int l = 0; l < s->n_on; l++) {
-            const load_dofs *L = &s->ldofs[l];
-            double f = 0;
-            for (int i = 0; i < L->n; i++)
-                f += L->N[i] * fl[L->dof[i]];
-            us += f * s->sloads[l].force;
-        }
-        ks[r] = us;
-    }
-}
-
 /* The static section is the section operator applied to K^{-1} F at the
  * element's DOFs plus the own element's load terms (vbi_section_apply), as
  * when issue 17 began (influence rows, the operator applied to the
@@ -499,7 +479,7 @@ static void fem_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vbi_
                               double *acc)
 {
     double ks[4], d[4], dv[4], da[4];
-    fem_site_flex(s, st, ks);
+    solve_site_flex(s, st, ks, NULL);
     vbi_section_apply(s->b, &st->op, ks, NULL, NULL, s->sloads, s->n_on, sta);
     solve_section_unasked(sta, st->fields >> 4);
     vbi_bridge_gather(s->b, st->element, s->x, d);

@@ -446,7 +446,7 @@ static void batch_build(vbi_sim *s)
 }
 
 /* The modal rows (mrow) and the flexibility rows (flex: the static part,
- * modal_site_flex). */
+ * solve_site_flex). */
 static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
 {
     st->mrow = vbi_calloc(5 * (size_t)s->k, sizeof(double));
@@ -474,30 +474,6 @@ static void modal_site_row(vbi_sim *s, site *st, int r, int g)
         st->mrow[2 * s->k + j] += st->op.Mm[r] * ph;
         st->mrow[3 * s->k + j] += st->op.Vk[r] * ph;
         st->mrow[4 * s->k + j] += st->op.Vm[r] * ph;
-    }
-}
-
-/* K^{-1} F at the site element's DOFs through its flexibility rows, for the
- * static wheel loads (ks) and their dynamic loads (kd): per row r the loads
- * in order, each its Hermite-weighted row entries at its element's free
- * DOFs (from 0, in DOF order) times its force, summed from 0: the sums of
- * the build where issue 17 began (541f7ae). lanes_loads forms the same. */
-static void modal_site_flex(const vbi_sim *s, const site *st, double ks[4], double kd[4])
-{
-    const int nfe = s->b->n_dofs;
-    for (int r = 0; r < 4; r++) {
-        const double *fl = st->flex + (size_t)r * nfe;
-        double us = 0, ud = 0;
-        for (int l = 0; l < s->n_on; l++) {
-            const load_dofs *L = &s->ldofs[l];
-            double f = 0;
-            for (int i = 0; i < L->n; i++)
-                f += L->N[i] * fl[L->dof[i]];
-            us += f * s->sloads[l].force;
-            ud += f * s->loads[l].force;
-        }
-        ks[r] = us;
-        kd[r] = ud;
     }
 }
 
@@ -568,7 +544,7 @@ static double dot2_k(int k, const double *a, const double *b, const double *c, c
 }
 
 /* The fields the site asks for (st->fields): the static part K^{-1}F at the
- * section from the flexibility rows (modal_site_flex, then site_section
+ * section from the flexibility rows (solve_site_flex, then site_section
  * with the loads' own terms; the corrected path's dynamic part likewise,
  * 0 uncorrected), as when issue 17 began; both add the modal rows dotted
  * with the step's shared vectors (qw, qd, qa): the deflection and
@@ -582,7 +558,7 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
     *dyn = section_template(f);
     *sta = section_template(f >> 4);
     if (site_load_fields(s, st)) {
-        modal_site_flex(s, st, ks, kd);
+        solve_site_flex(s, st, ks, kd);
         site_section(s->b, &st->op, ks, s->sloads, s->n_on, (f >> 4) & 15, sta);
         if (corr)
             site_section(s->b, &st->op, kd, s->loads, s->n_on, f & 15, dyn);
@@ -644,7 +620,7 @@ static void lanes_dot2(int k, int n, const double *c1, const double *b, const do
 
 /* The load sums of every load lane (the sites' flexibility rows), the loads
  * in order: per load f = sum_i N_i row[dof_i] (from 0, in DOF order), then
- * vs += f F0, vd += f F, each lane as modal_site_flex forms its sums. */
+ * vs += f F0, vd += f F, each lane as solve_site_flex forms its sums. */
 static void lanes_loads(vbi_sim *s, modal_batch *mb)
 {
     const int nl = mb->nl;

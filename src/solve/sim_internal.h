@@ -231,6 +231,33 @@ static inline double *solve_section_field_at(vbi_section *v, int q)
     return q == 0 ? &v->deflection : q == 1 ? &v->slope : q == 2 ? &v->moment : &v->shear;
 }
 
+/* K^{-1} F at the site element's DOFs through its flexibility rows, for the
+ * static wheel loads (ks) and, when kd is not NULL, their dynamic loads:
+ * per row r the loads in order, each its Hermite-weighted row entries at its
+ * element's free DOFs (from 0, in DOF order) times its force, summed from
+ * 0: the sums of the build where issue 17 began (541f7ae), on both paths
+ * (bridge_modal.c's lanes_loads forms the same). */
+static inline void solve_site_flex(const vbi_sim *s, const site *st, double ks[4], double kd[4])
+{
+    const int nfe = s->b->n_dofs;
+    for (int r = 0; r < 4; r++) {
+        const double *fl = st->flex + (size_t)r * nfe;
+        double us = 0, ud = 0;
+        for (int l = 0; l < s->n_on; l++) {
+            const load_dofs *L = &s->ldofs[l];
+            double f = 0;
+            for (int i = 0; i < L->n; i++)
+                f += L->N[i] * fl[L->dof[i]];
+            us += f * s->sloads[l].force;
+            if (kd)
+                ud += f * s->loads[l].force;
+        }
+        ks[r] = us;
+        if (kd)
+            kd[r] = ud;
+    }
+}
+
 /* NaN in the fields of a response not in `fields` (bits 0..3 of one sign). */
 static inline void solve_section_unasked(vbi_section *v, int fields)
 {
