@@ -268,7 +268,7 @@ static void modal_prepare_responses(vbi_sim *s)
  * (modal_site_response), so each lane's value is bitwise that path's. Made
  * for every site the stepper has (n_sites), its lane tables rebuilt on the
  * first step after a site was added or restricted (sites_changed) into
- * storage sized when the site was added. */
+ * storage grown when a site was added (modal_site_setup). */
 typedef struct modal_batch {
     int cap;             /* sites the storage is for */
     int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
@@ -453,11 +453,20 @@ static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
     st->flex = vbi_calloc(4 * (size_t)s->b->n_dofs, sizeof(double));
     if (!st->mrow || !st->flex)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
-    /* the batch for every site so far, this one included */
-    batch_free(s->mbatch);
-    s->mbatch = batch_alloc(s->n_sites, s->k, s->b->n_dofs);
-    if (!s->mbatch)
+    /* the batch for every site so far, this one included: its storage
+     * doubles when full, so n sites added one by one make it log2(n) times,
+     * not n (batch_build fills it on the next step) */
+    const modal_batch *old = s->mbatch;
+    if (old && old->cap >= s->n_sites)
+        return VBI_OK;
+    int cap = old ? 2 * old->cap : 4;
+    if (cap < s->n_sites)
+        cap = s->n_sites;
+    modal_batch *mb = batch_alloc(cap, s->k, s->b->n_dofs);
+    if (!mb)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
+    batch_free(s->mbatch);
+    s->mbatch = mb;
     return VBI_OK;
 }
 
