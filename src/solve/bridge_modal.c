@@ -74,9 +74,10 @@ static inline double sum4(const double c[4], double a, double b, double d, doubl
     return w;
 }
 
-/* out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]) for the k modes, two at a time. */
+/* out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]) for the k modes, two at a time;
+ * and each value again at out2[2 j] when out2 is not NULL (contact.h2). */
 static void sum4_modes(int k, const double c[4], const double *r0, const double *r1,
-                       const double *r2, const double *r3, double *out)
+                       const double *r2, const double *r3, double *out, double *out2)
 {
     const double c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3];
     int j = 0;
@@ -87,9 +88,16 @@ static void sum4_modes(int k, const double c[4], const double *r0, const double 
         w += c2 * solve_v2_load(r2 + j);
         w += c3 * solve_v2_load(r3 + j);
         solve_v2_store(out + j, w);
+        if (out2) {
+            out2[2 * j] = w[0];
+            out2[2 * j + 2] = w[1];
+        }
     }
-    for (; j < k; j++)
+    for (; j < k; j++) {
         out[j] = sum4(c, r0[j], r1[j], r2[j], r3[j]);
+        if (out2)
+            out2[2 * j] = out[j];
+    }
 }
 
 /* Every mode's value and slope at the contact (idx, the identity, was set
@@ -103,9 +111,9 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
         /* an interior element (four free DOFs, the common case): as below */
         const double *r0 = s->phiT + (size_t)L->dofs[0] * k, *r1 = s->phiT + (size_t)L->dofs[1] * k,
                      *r2 = s->phiT + (size_t)L->dofs[2] * k, *r3 = s->phiT + (size_t)L->dofs[3] * k;
-        sum4_modes(k, L->N, r0, r1, r2, r3, h);
+        sum4_modes(k, L->N, r0, r1, r2, r3, h, c->h2);
         if (c->ct > 0)
-            sum4_modes(k, L->dN, r0, r1, r2, r3, dh);
+            sum4_modes(k, L->dN, r0, r1, r2, r3, dh, NULL);
         c->m = k;
         c->idx_identity = 1;
         return;
@@ -126,10 +134,10 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
     if (nf == 4) {
         const double *restrict r0 = row[0], *restrict r1 = row[1], *restrict r2 = row[2],
                                *restrict r3 = row[3];
-        sum4_modes(k, N, r0, r1, r2, r3, h);
+        sum4_modes(k, N, r0, r1, r2, r3, h, NULL);
         /* the slope only enters the tyre damping's convective term (gdot) */
         if (c->ct > 0)
-            sum4_modes(k, dN, r0, r1, r2, r3, dh);
+            sum4_modes(k, dN, r0, r1, r2, r3, dh, NULL);
     } else {
         for (int j = 0; j < k; j++) {
             double w = 0;
@@ -145,17 +153,32 @@ static void modal_contact_vector(const vbi_sim *s, contact *c)
                 dh[j] = sl;
             }
     }
+    if (c->h2)
+        for (int j = 0; j < k; j++)
+            c->h2[2 * j] = h[j];
     c->m = k;
     c->idx_identity = 1;
 }
 
 static vbi_status modal_contacts_setup(vbi_sim *s, vbi_error *err)
 {
-    (void)err;
     /* a modal contact vector has every mode, in order */
     for (int i = 0; i < s->nc; i++)
         for (int j = 0; j < s->k; j++)
             s->ct[i].idx[j] = j;
+    /* tyre contacts 2P and 2P+1 (the axles of a vehicle, mostly) keep their
+     * contact vectors side by side too (contact.h2), but not on the plain
+     * path, which the tests hold the pairs' dot products to */
+    if (s->plain || s->nc < 2)
+        return VBI_OK;
+    s->h2buf = vbi_calloc((size_t)(s->nc / 2) * 2 * (size_t)s->k, sizeof(double));
+    if (!s->h2buf)
+        return vbi_error_set(err, VBI_ENOMEM, "out of memory for the contacts");
+    for (int i = 0; i + 1 < s->nc; i += 2)
+        if (s->ct[i].dof >= 0 && s->ct[i + 1].dof >= 0) {
+            s->ct[i].h2 = s->h2buf + (size_t)i * s->k;
+            s->ct[i + 1].h2 = s->ct[i].h2 + 1;
+        }
     return VBI_OK;
 }
 
@@ -795,6 +818,7 @@ static void modal_release(vbi_sim *s)
     vbi_free(s->bw2);
     vbi_free(s->ibw2);
     vbi_free(s->phiT);
+    vbi_free(s->h2buf);
     batch_free(s->mbatch);
 }
 

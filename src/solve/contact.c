@@ -209,6 +209,51 @@ static inline double gdot(const vbi_sim *s, const contact *c, const double *v)
     return g;
 }
 
+/* Contacts a and b = a + 1 as a pair whose contact vectors lie side by side
+ * this step (contact.h2, set up by the modal path): both on the bridge
+ * (their h, and so h2, made this step) and without tyre damping (gdot's
+ * slope term). */
+static inline int pair_ready(const vbi_sim *s, int a, int b)
+{
+    const contact *ca = &s->ct[a], *cb = &s->ct[b];
+    return b == a + 1 && !(a & 1) && ca->h2 && cb->h2 && ca->m && cb->m && ca->ct == 0 &&
+           cb->ct == 0;
+}
+
+/* hdot of both contacts of a pair with v, as lanes of one pass over h2:
+ * each lane hdot's sum (from 0, in index order), so the same bits. */
+static void hdot_pair(int k, const double *h2, const double *v, double out[2])
+{
+    solve_v2 p = {0, 0};
+    for (int i = 0; i < k; i++)
+        p += solve_v2_load(h2 + 2 * i) * v[i];
+    out[0] = p[0];
+    out[1] = p[1];
+}
+
+/* hdot_pair with v and with w in one pass. */
+static void hdot_pair2(int k, const double *h2, const double *v, const double *w, double ov[2],
+                       double ow[2])
+{
+    solve_v2 p = {0, 0}, q = p;
+    for (int i = 0; i < k; i++) {
+        const solve_v2 h = solve_v2_load(h2 + 2 * i);
+        p += h * v[i];
+        q += h * w[i];
+    }
+    ov[0] = p[0];
+    ov[1] = p[1];
+    ow[0] = q[0];
+    ow[1] = q[1];
+}
+
+/* gdot of a contact of a ready pair from its hdot hd with v (no slope term). */
+static inline double gdot_of(const vbi_sim *s, const contact *c, double hd, const double *v)
+{
+    const double kh = c->kt + s->a1 * c->ct;
+    return kh * (hd - v[c->dof]);
+}
+
 /* The contact force for state x (compression positive, before clamping). */
 static double contact_force(const vbi_sim *s, const contact *c, const double *x)
 {
@@ -369,7 +414,19 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
     }
     if (na == 0)
         return VBI_OK;
-    if (!capacitance_kept(s, na)) {
+    const int pair = na == 2 && pair_ready(s, s->act[0], s->act[1]);
+    const contact *c0 = &s->ct[s->act[0]], *c1 = &s->ct[s->act[1 % na]];
+    if (pair) { /* the four entries below from two passes over the pair's h2 */
+        double d0[2], d1[2];
+        hdot_pair2(c0->m, c0->h2, c0->z, c1->z, d0, d1);
+        s->cap[0] = 1 + gdot_of(s, c0, d0[0], c0->z);
+        s->cap[1] = 0 + gdot_of(s, c1, d0[1], c0->z);
+        s->cap[2] = 0 + gdot_of(s, c0, d1[0], c1->z);
+        s->cap[3] = 1 + gdot_of(s, c1, d1[1], c1->z);
+        s->cap_kept = 0;
+        if (small_factor(na, s->cap, s->cap_piv, s->cap_lm) != 0)
+            return VBI_ECONTACT;
+    } else if (!capacitance_kept(s, na)) {
         int off = 1;
         for (int p = 0; p < na; p++) {
             const contact *cp = &s->ct[s->act[p]];
@@ -384,8 +441,14 @@ static vbi_status solve_active(vbi_sim *s, int na, double *x)
         s->cap_na = na;
         memcpy(s->cap_act, s->act, sizeof(int) * (size_t)na);
     }
-    for (int p = 0; p < na; p++)
-        s->capu[p] = gdot(s, &s->ct[s->act[p]], x);
+    if (pair) {
+        double d[2];
+        hdot_pair(c0->m, c0->h2, x, d);
+        s->capu[0] = gdot_of(s, c0, d[0], x);
+        s->capu[1] = gdot_of(s, c1, d[1], x);
+    } else
+        for (int p = 0; p < na; p++)
+            s->capu[p] = gdot(s, &s->ct[s->act[p]], x);
     small_apply(na, s->cap, s->cap_piv, s->cap_lm, s->capu);
     if (na == 2)
         axpy2_minus(lo, n, xr, s->ct[s->act[0]].z, s->capu[0], s->ct[s->act[1]].z, s->capu[1],
@@ -406,12 +469,25 @@ static int update_active_set(vbi_sim *s, int one_at_a_time)
     int worst = -1;
     double worst_f = 0;
     int changed = 0;
+    for (int i = 0; i < s->nc; i++) { /* the forces first: a ready pair's in one pass */
+        contact *ci = &s->ct[i];
+        if (ci->dof < 0)
+            continue;
+        if (i + 1 < s->nc && pair_ready(s, i, i + 1)) {
+            double d[2];
+            hdot_pair(ci->m, ci->h2, s->x, d);
+            ci->trial = ci->beta + gdot_of(s, ci, d[0], s->x);
+            ci[1].trial = ci[1].beta + gdot_of(s, &ci[1], d[1], s->x);
+            i++;
+            continue;
+        }
+        ci->trial = contact_force(s, ci, s->x);
+    }
     for (int i = 0; i < s->nc; i++) {
         contact *ci = &s->ct[i];
         if (ci->dof < 0)
             continue;
-        const double f = contact_force(s, ci, s->x);
-        ci->trial = f;
+        const double f = ci->trial;
         const int want = f > 0;
         if (want == ci->active)
             continue;

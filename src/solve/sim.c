@@ -327,6 +327,8 @@ static vbi_status initial_state(vbi_sim *s, vbi_error *err)
             return st;
     }
     prepare_responses(s);
+    /* xn = x at the start of every composed step: step_update keeps it so */
+    memcpy(s->xn, s->x, sizeof(double) * (size_t)s->n);
     return VBI_OK;
 }
 
@@ -391,15 +393,19 @@ vbi_status vbi_sim_create(const vbi_case *c, const vbi_model *model, const vbi_r
 
 /* ---- one step -------------------------------------------------------------------- */
 
-/* b0 = history terms of bridge and vehicles (the loads follow in contact.c). */
+/* b0 = history terms of bridge and vehicles (the loads follow in contact.c).
+ * No clearing pass: the bridge's history writes every bridge entry (and
+ * until the bridge is live they are zero and nothing writes them), and the
+ * vehicle rows below are summed from 0 in registers; only with no vehicle
+ * terms is the vehicle part cleared. */
 static void step_rhs(vbi_sim *s, double t, int vehicles_on)
 {
-    const int lo = solve_first_live(s);
-    memset(s->b0 + lo, 0, sizeof(double) * (size_t)(s->n - lo));
     if (s->bridge_live)
         s->ops->history(s, s->xn, s->xd, s->xdd, s->b0);
-    if (!vehicles_on || s->nv == 0)
+    if (!vehicles_on || s->nv == 0) {
+        memset(s->b0 + s->nb, 0, sizeof(double) * (size_t)s->nv);
         return;
+    }
     const int nv = s->nv;
     double *restrict bv = s->b0 + s->nb, *restrict t1 = s->t1, *restrict t2 = s->t2;
     const double *d = s->xn + s->nb, *v = s->xd + s->nb, *a = s->xdd + s->nb;
@@ -415,11 +421,12 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
         t1[q] = a0 * d[q] + a2 * v[q] + a[q];
         t2[q] = a1 * d[q] + v[q];
     }
-    /* row by row in a register, each row's terms in column order (bv is
-     * zero here), two rows at a time (solve_v2) */
+    /* row by row in a register, each row's terms in column order from +0
+     * (as added to a cleared bv), two rows at a time (solve_v2) */
+    const solve_v2 zero = {0, 0};
     int qr = 0;
     for (; qr + 4 <= nv; qr += 4) { /* four rows a pass: t1, t2 read once for them */
-        solve_v2 acc0 = solve_v2_load(bv + qr), acc1 = solve_v2_load(bv + qr + 2);
+        solve_v2 acc0 = zero, acc1 = zero;
         for (int qc = 0; qc < nv; qc++) {
             const double u = t1[qc], w = t2[qc];
             const double *m = Mv + qr + (size_t)qc * nv, *c = Cv + qr + (size_t)qc * nv;
@@ -430,14 +437,14 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
         solve_v2_store(bv + qr + 2, acc1);
     }
     for (; qr + 2 <= nv; qr += 2) {
-        solve_v2 acc = solve_v2_load(bv + qr);
+        solve_v2 acc = zero;
         for (int qc = 0; qc < nv; qc++)
             acc += solve_v2_load(Mv + qr + (size_t)qc * nv) * t1[qc] +
                    solve_v2_load(Cv + qr + (size_t)qc * nv) * t2[qc];
         solve_v2_store(bv + qr, acc);
     }
     for (; qr < nv; qr++) {
-        double acc = bv[qr];
+        double acc = 0;
         for (int qc = 0; qc < nv; qc++)
             acc += Mv[qr + (size_t)qc * nv] * t1[qc] + Cv[qr + (size_t)qc * nv] * t2[qc];
         bv[qr] = acc;
@@ -449,17 +456,21 @@ static void step_rhs(vbi_sim *s, double t, int vehicles_on)
  * with_columns: the contacts' bridge columns in the same call. */
 static void step_free_solution(vbi_sim *s, int vehicles_on, int with_columns)
 {
-    const int lo = solve_first_live(s);
-    memcpy(s->y + lo, s->b0 + lo, sizeof(double) * (size_t)(s->n - lo));
+    /* until the bridge is live y's bridge part is zero, as b0's */
+    if (s->bridge_live)
+        memcpy(s->y, s->b0, sizeof(double) * (size_t)s->nb);
     if (with_columns)
         s->fast->solve_with_columns(s);
     else if (s->bridge_live)
         s->ops->solve(s, s->y);
-    if (s->nv == 0 || !vehicles_on)
+    if (s->nv == 0 || !vehicles_on) {
+        memcpy(s->y + s->nb, s->b0 + s->nb, sizeof(double) * (size_t)s->nv);
         return;
+    }
     const int nv = s->nv;
-    double *yv = s->y + s->nb, *t1 = s->t1;
-    memcpy(t1, yv, sizeof(double) * (size_t)nv);
+    /* the vehicle part V^{-1} bv, read from b0 (which stays as it is) */
+    double *yv = s->y + s->nb;
+    const double *t1 = s->b0 + s->nb;
     /* symmetric: row q = column q; two rows at a time (solve_v2), each
      * row's terms in column order */
     int q = 0;
@@ -488,7 +499,9 @@ static void step_free_solution(vbi_sim *s, int vehicles_on, int with_columns)
     }
 }
 
-/* Newmark update of velocity and acceleration; 0 if the state is not finite. */
+/* Newmark update of velocity and acceleration, and xn = x for the next
+ * step (in the same pass, after its use here); 0 if the state is not
+ * finite. */
 static int step_update(vbi_sim *s, int vehicles_on)
 {
     if (!vehicles_on) /* vehicles have left: freeze them, only the bridge moves */
@@ -500,9 +513,10 @@ static int step_update(vbi_sim *s, int vehicles_on)
     /* locals and restrict: the vectors never overlap, so the loop
      * vectorises; finiteness as an integer AND of comparisons (no branch) */
     const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
-    const double *restrict x = s->x, *restrict xn = s->xn;
-    double *restrict xd = s->xd, *restrict xdd = s->xdd;
+    const double *restrict x = s->x;
+    double *restrict xn = s->xn, *restrict xd = s->xd, *restrict xdd = s->xdd;
     const int n = s->n;
+    /* until the bridge is live its part of x and xn is zero in both */
     int i = solve_first_live(s);
     /* two at a time (solve_v2); finiteness: x - x and acc - acc are 0 for
      * finite values, NaN otherwise, and a NaN makes the sum NaN */
@@ -513,6 +527,7 @@ static int step_update(vbi_sim *s, int vehicles_on)
         const solve_v2 acc = a0 * dx - a2 * v - solve_v2_load(xdd + i);
         solve_v2_store(xd + i, a1 * dx - v);
         solve_v2_store(xdd + i, acc);
+        solve_v2_store(xn + i, xi);
         chk += (xi - xi) + (acc - acc);
     }
     int finite = chk[0] == 0 && chk[1] == 0;
@@ -521,6 +536,7 @@ static int step_update(vbi_sim *s, int vehicles_on)
         const double acc = a0 * dx - a2 * xd[i] - xdd[i];
         xd[i] = a1 * dx - xd[i];
         xdd[i] = acc;
+        xn[i] = x[i];
         finite &= (fabs(x[i]) <= DBL_MAX) & (fabs(acc) <= DBL_MAX);
     }
     return finite;
@@ -566,8 +582,8 @@ static vbi_status step_once(vbi_sim *s, vbi_error *err)
     const int vehicles_on = s->step <= s->n_exit;
     if (!vehicles_on && s->bridge_live && s->fast)
         return step_free_vibration(s, t, err);
-    const int lo = solve_first_live(s);
-    memcpy(s->xn + lo, s->x + lo, sizeof(double) * (size_t)(s->n - lo));
+    /* xn = x already (initial_state, then step_update; the free steps above
+     * keep their own xn, and no composed step follows them) */
     if (vehicles_on) {
         vbi_status st = solve_contacts_locate(s, t, err);
         if (st)

@@ -60,6 +60,10 @@ typedef struct contact {
     int *idx;
     int idx_identity; /* idx[p] = p (the modal path) */
     double *h, *dh;   /* bridge contact vector and its x-derivative */
+    double *h2;       /* modal, tyre contacts 2P and 2P+1 (fast path): h side by side,
+                         h2[2 j] = h[j] at this contact's lane of the pair's buffer, for
+                         the two contacts' dot products in one pass (contact.c); NULL
+                         without a pair */
     double rho, drho; /* road elevation and slope */
     double beta;
     double *z;        /* A0^{-1} r_c, length n */
@@ -170,6 +174,7 @@ struct vbi_sim {
     int *act;         /* list of active contact indices */
     int trial_valid;  /* the contacts' trial forces are those of s->x */
     double *cap, *capu;
+    double *h2buf;    /* modal: the pairs' h2 storage, 2 k per pair (bridge_modal.c) */
     /* the capacitance eliminated (small_factor) and whether it serves the
      * next solve of the same set: cap_act[0..cap_na) (contact.c) */
     double *cap_lm;
