@@ -53,7 +53,7 @@ typedef struct site_spec {
     int support, fields;
 } site_spec;
 
-enum { MAX_SPEC = 8 };
+enum { MAX_SPEC = 12 };
 
 static const int DEFL = VBI_SECTION_DEFLECTION | VBI_SECTION_STATIC_DEFLECTION;
 static const int MOM = VBI_SECTION_MOMENT | VBI_SECTION_STATIC_MOMENT;
@@ -143,7 +143,16 @@ static void batch_branches(void)
      * three moment or shear lanes */
     const site_spec shared[] = {{5.9, 0, DEFL | ACC}, {12.6, 0, MOM}, {18.05, 0, 0},
                                 {23.7, 1, 0}};
+    /* twelve sites: eleven with load sums (lanes in three fours, the last
+     * padded), the dots in three chunks of four sites (nine moment or
+     * shear lanes, seven deflection, eight acceleration) */
+    const site_spec many[] = {{1.3, 0, 0},     {2.9, 0, DEFL},       {4.45, 0, 0},
+                              {0.0, 1, 0},     {23.7, 1, 0},         {6.6, 0, MOM},
+                              {9.75, 0, ACC},  {12.1, 0, DEFL | ACC}, {15.3, 0, 0},
+                              {19.9, 0, MOM | ACC}, {17.4, 0, 0},    {21.5, 0, 0}};
     for (int corrected = 0; corrected <= 1; corrected++) {
+        batch_is_one_site(corrected, many, 12, -1, 0);
+        batch_is_one_site(corrected, many, 12, 6, DEFL);
         batch_is_one_site(corrected, one, 1, -1, 0);
         batch_is_one_site(corrected, apart, 5, -1, 0);
         batch_is_one_site(corrected, shared, 4, -1, 0);

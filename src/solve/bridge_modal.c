@@ -286,71 +286,102 @@ static void modal_prepare_responses(vbi_sim *s)
 }
 
 /* Every site's responses of a step in SIMD lanes (modal_site_responses):
- * the sites' dot products and load sums side by side, one lane per site and
- * quantity, each lane doing the scalar path's operations in its order
- * (modal_site_response), so each lane's value is bitwise that path's. Made
- * for every site the stepper has (n_sites), its lane tables rebuilt on the
- * first step after a site was added or restricted (sites_changed) into
- * storage grown when a site was added (modal_site_setup). */
+ * the sites' load sums, static sections and modal dot products side by
+ * side, one lane per site and quantity, each lane doing the scalar path's
+ * operations in its order (modal_site_response), so each lane's value is
+ * bitwise that path's. Made for every site the stepper has (n_sites), its
+ * lane tables rebuilt on the first step after a site was added or
+ * restricted (sites_changed) into storage grown when a site was added
+ * (modal_site_setup).
+ *
+ * Lanes come in fours (modal_v4): the load sites (those needing load sums,
+ * site_load_fields) padded to a multiple of four, NL, and the dot products
+ * in chunks of four sites. Padding lanes have zero coefficients and their
+ * values go nowhere. */
+typedef double modal_v4 __attribute__((vector_size(4 * sizeof(double))));
+
+/* Loads and stores through pointers: a 32-byte vector passed by value
+ * would change the ABI between the clones (-Wpsabi). */
+static inline void v4_get(modal_v4 *v, const double *p) { memcpy(v, p, sizeof *v); }
+
+static inline void v4_put(double *p, const modal_v4 *v) { memcpy(p, v, sizeof *v); }
+
+/* Lane value src written (or added) to *dst: a site's cached field. */
+typedef struct lane_put {
+    int src;
+    double *dst;
+} lane_put;
+
 typedef struct modal_batch {
-    int cap;             /* sites the storage is for */
-    int nw, na, nd, nl;  /* lanes, each padded to even: deflection, acceleration,
-                            moment or shear; load sums (4 per site, even) */
-    int wa;              /* the acceleration lanes are the deflection lanes */
-    int *l_first, *l_n;  /* per site: its first load lane and their number (4 or 0) */
-    double *cw, *ca;     /* k x nw, k x na: the sites' N rows, lane-minor */
-    double *cd1, *cd2;   /* k x nd: Mk and Mm rows (moment) or Vk and Vm (shear) */
-    double *it;          /* n_dofs x nl: the flexibility rows, transposed */
-    double *vs, *vd;     /* nl: the static and dynamic load sums (ks, kd per site) */
-    double *w, *a, *d;   /* nw, na, nd: the dot products */
-    /* where each lane's value goes in the sites' caches (st->dyn, st->acc),
-     * or into `spare` where nothing reads it (padding, a field not asked for) */
-    double **pw, **pa, **pd; /* deflection, acceleration, moment or shear */
+    int cap;        /* sites the storage is for */
+    /* load sums: lane (r, l) at r NL + l is flexibility row r of load site l */
+    int nls, NL;    /* load sites, and lanes per row (nls padded to four) */
+    int *l_site;    /* nls: each load site's site index */
+    int *l_next;    /* nls: the next load site in the same element, -1 none */
+    int *e_first;   /* n_elements: the first load site in each element, -1 none */
+    double *it;     /* n_dofs x 4 NL: the flexibility rows, row g of lane (r, l) at g 4 NL + r NL + l */
+    double *vs, *vd; /* 4 NL: the static and dynamic load sums (ks, kd of each load site) */
+    /* section fields from the load sums: group i is field gq[i] at every load site */
+    int ng, gq[4];
+    double *sc;     /* ng x 4 x NL: each load site's coefficients of the field (N, dN, Mk or Vk) */
+    double *gs, *gd; /* ng x NL: static and dynamic (corrected) section fields */
+    int nps, npd;
+    lane_put *ps, *pd; /* the asked ones into st->sta, st->dyn */
+    /* modal dots, chunks of four sites: per mode row j of chunk c, at
+     * cdot + (c k + j) rs: deflection rows (4), acceleration rows (4, unless
+     * wa), moment or shear k rows (4), their m rows (4) */
+    int nch, wa, rs; /* chunks, acceleration lanes = deflection lanes, doubles per row */
+    double *cdot;
+    double *w, *a, *d; /* 4 nch each: the dot products */
+    int nw, na, nd;
+    lane_put *pw, *pa, *pdot; /* into st->dyn.deflection (added), st->acc, moment or shear (added) */
     vbi_section *dyn0, *sta0; /* per site: 0 in the fields asked for, NaN in the others */
-    double spare;
 } modal_batch;
 
 static void batch_free(modal_batch *mb)
 {
     if (!mb)
         return;
-    void *p[] = {mb->l_first, mb->l_n, mb->cw, mb->ca, mb->cd1, mb->cd2, mb->it,   mb->vs,
-                 mb->vd,      mb->w,   mb->a,  mb->d,  mb->pw,  mb->pa,  mb->pd, mb->dyn0,
-                 mb->sta0};
+    void *p[] = {mb->l_site, mb->l_next, mb->e_first, mb->it, mb->vs, mb->vd,   mb->sc,   mb->gs,
+                 mb->gd,     mb->ps,     mb->pd, mb->cdot, mb->w, mb->a,    mb->d,
+                 mb->pw,     mb->pa,     mb->pdot, mb->dyn0, mb->sta0};
     for (size_t i = 0; i < sizeof p / sizeof *p; i++)
         vbi_free(p[i]);
     vbi_free(mb);
 }
 
-/* Storage for n sites: at most n + 1 lanes (padding) per dot group, 4 n
- * load lanes. */
-static modal_batch *batch_alloc(int n, int k, int nfe)
+/* Storage for n sites: up to n + 3 load lanes a row, (n + 3) / 4 chunks;
+ * nel elements. */
+static modal_batch *batch_alloc(int n, int k, int nfe, int nel)
 {
     modal_batch *mb = vbi_calloc(1, sizeof *mb);
     if (!mb)
         return NULL;
-    const size_t n1 = (size_t)n + 1, nl = 4 * (size_t)n, kk = (size_t)k;
+    const size_t nn = (size_t)n, NL = nn + 3, ch = (nn + 3) / 4, kk = (size_t)k;
     mb->cap = n;
-    mb->l_first = vbi_malloc((size_t)n, sizeof(int));
-    mb->l_n = vbi_malloc((size_t)n, sizeof(int));
-    mb->cw = vbi_malloc(kk * n1, sizeof(double));
-    mb->ca = vbi_malloc(kk * n1, sizeof(double));
-    mb->cd1 = vbi_malloc(kk * n1, sizeof(double));
-    mb->cd2 = vbi_malloc(kk * n1, sizeof(double));
-    mb->it = vbi_malloc((size_t)nfe * nl, sizeof(double));
-    mb->vs = vbi_malloc(nl, sizeof(double));
-    mb->vd = vbi_malloc(nl, sizeof(double));
-    mb->w = vbi_malloc(n1, sizeof(double));
-    mb->a = vbi_malloc(n1, sizeof(double));
-    mb->d = vbi_malloc(n1, sizeof(double));
-    mb->pw = vbi_malloc(n1, sizeof(double *));
-    mb->pa = vbi_malloc(n1, sizeof(double *));
-    mb->pd = vbi_malloc(n1, sizeof(double *));
-    mb->dyn0 = vbi_malloc((size_t)n, sizeof(vbi_section));
-    mb->sta0 = vbi_malloc((size_t)n, sizeof(vbi_section));
-    if (!mb->l_first || !mb->l_n || !mb->cw || !mb->ca || !mb->cd1 || !mb->cd2 || !mb->it ||
-        !mb->vs || !mb->vd || !mb->w || !mb->a || !mb->d || !mb->pw || !mb->pa || !mb->pd ||
-        !mb->dyn0 || !mb->sta0) {
+    mb->l_site = vbi_malloc(nn, sizeof(int));
+    mb->l_next = vbi_malloc(nn, sizeof(int));
+    mb->e_first = vbi_malloc((size_t)nel, sizeof(int));
+    mb->it = vbi_malloc((size_t)nfe * 4 * NL, sizeof(double));
+    mb->vs = vbi_malloc(4 * NL, sizeof(double));
+    mb->vd = vbi_malloc(4 * NL, sizeof(double));
+    mb->sc = vbi_malloc(16 * NL, sizeof(double));
+    mb->gs = vbi_malloc(4 * NL, sizeof(double));
+    mb->gd = vbi_malloc(4 * NL, sizeof(double));
+    mb->ps = vbi_malloc(4 * nn, sizeof(lane_put));
+    mb->pd = vbi_malloc(4 * nn, sizeof(lane_put));
+    mb->cdot = vbi_malloc(ch * kk * 16, sizeof(double));
+    mb->w = vbi_malloc(4 * ch, sizeof(double));
+    mb->a = vbi_malloc(4 * ch, sizeof(double));
+    mb->d = vbi_malloc(4 * ch, sizeof(double));
+    mb->pw = vbi_malloc(nn, sizeof(lane_put));
+    mb->pa = vbi_malloc(nn, sizeof(lane_put));
+    mb->pdot = vbi_malloc(nn, sizeof(lane_put));
+    mb->dyn0 = vbi_malloc(nn, sizeof(vbi_section));
+    mb->sta0 = vbi_malloc(nn, sizeof(vbi_section));
+    if (!mb->l_site || !mb->l_next || !mb->e_first || !mb->it || !mb->vs || !mb->vd || !mb->sc || !mb->gs ||
+        !mb->gd || !mb->ps || !mb->pd || !mb->cdot || !mb->w || !mb->a || !mb->d || !mb->pw ||
+        !mb->pa || !mb->pdot || !mb->dyn0 || !mb->sta0) {
         batch_free(mb);
         return NULL;
     }
@@ -363,15 +394,6 @@ static int site_load_fields(const vbi_sim *s, const site *st)
     return ((st->fields >> 4) | (s->static_correction ? st->fields : 0)) & 15;
 }
 
-/* Lane l of a k-row group, lanes in pairs: row j of lane l at
- * c[(l / 2) 2k + 2j + l % 2], so a pair's rows are one run of 2k. */
-static void batch_lane(int k, double *c, int l, const double *row)
-{
-    double *cl = c + (size_t)(l / 2) * 2 * k + (l & 1);
-    for (int j = 0; j < k; j++)
-        cl[2 * j] = row ? row[j] : 0.0;
-}
-
 /* A section with 0 in the fields asked for (bits 0..3 of f) and NaN in the others. */
 static vbi_section section_template(int f)
 {
@@ -380,41 +402,34 @@ static vbi_section section_template(int f)
     return v;
 }
 
-/* The dot-product lanes of the sites as they are now. */
+/* The section operator's coefficients of field q (deflection N, slope dN,
+ * moment Mk, shear Vk) on the element's four DOFs. */
+static const double *section_coefficients(const vbi_section_op *op, int q)
+{
+    return q == 0 ? op->N : q == 1 ? op->dN : q == 2 ? op->Mk : op->Vk;
+}
+
+/* The dot-product chunks of the sites as they are now. */
 static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
 {
     const int k = s->k, ns = s->n_sites;
     int nw = 0, na = 0, nd = 0;
+    /* the deflection and acceleration lanes are the same sites' N rows
+     * when every site asks for both or neither */
+    mb->wa = 1;
     for (int i = 0; i < ns; i++) {
         const site *st = &s->sites[i];
         const int f = st->fields;
         nw += (f & VBI_SECTION_DEFLECTION) != 0;
         na += (f & VBI_SECTION_ACCELERATION) != 0;
         nd += (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) != 0;
-    }
-    mb->nw = nw + (nw & 1);
-    mb->na = na + (na & 1);
-    /* the deflection and acceleration lanes are the same sites' N rows
-     * when every site asks for both or neither */
-    mb->wa = 1;
-    for (int i = 0; i < ns; i++) {
-        const int f = s->sites[i].fields;
         mb->wa &= !(f & VBI_SECTION_DEFLECTION) == !(f & VBI_SECTION_ACCELERATION);
     }
-    mb->nd = nd + (nd & 1);
-    for (int l = 0; l < mb->nw; l++) {
-        mb->pw[l] = &mb->spare;
-        batch_lane(k, mb->cw, l, NULL);
-    }
-    for (int l = 0; l < mb->na; l++) {
-        mb->pa[l] = &mb->spare;
-        batch_lane(k, mb->ca, l, NULL);
-    }
-    for (int l = 0; l < mb->nd; l++) {
-        mb->pd[l] = &mb->spare;
-        batch_lane(k, mb->cd1, l, NULL);
-        batch_lane(k, mb->cd2, l, NULL);
-    }
+    const int most = nw > na ? (nw > nd ? nw : nd) : (na > nd ? na : nd);
+    mb->nch = (most + 3) / 4;
+    mb->rs = mb->wa ? 12 : 16;
+    const int off_d = mb->wa ? 4 : 8;
+    memset(mb->cdot, 0, sizeof(double) * (size_t)mb->nch * (size_t)k * (size_t)mb->rs);
     nw = na = nd = 0;
     for (int i = 0; i < ns; i++) {
         site *st = &s->sites[i];
@@ -422,37 +437,81 @@ static void batch_dot_lanes(vbi_sim *s, modal_batch *mb)
         const double *rn = st->mrow, *r1 = rn + (st->is_support ? 3 : 1) * k,
                      *r2 = rn + (st->is_support ? 4 : 2) * k;
         if (f & VBI_SECTION_DEFLECTION) {
-            mb->pw[nw] = &st->dyn.deflection;
-            batch_lane(k, mb->cw, nw++, rn);
+            double *c = mb->cdot + (size_t)(nw / 4) * k * mb->rs + nw % 4;
+            for (int j = 0; j < k; j++)
+                c[(size_t)j * mb->rs] = rn[j];
+            mb->pw[nw] = (lane_put){nw, &st->dyn.deflection};
+            nw++;
         }
         if (f & VBI_SECTION_ACCELERATION) {
-            mb->pa[na] = &st->acc;
-            batch_lane(k, mb->ca, na++, rn);
+            double *c = mb->cdot + (size_t)(na / 4) * k * mb->rs + na % 4 + (mb->wa ? 0 : 4);
+            for (int j = 0; j < k; j++)
+                c[(size_t)j * mb->rs] = rn[j];
+            mb->pa[na] = (lane_put){na, &st->acc};
+            na++;
         }
         if (f & (st->is_support ? VBI_SECTION_SHEAR : VBI_SECTION_MOMENT)) {
-            mb->pd[nd] = st->is_support ? &st->dyn.shear : &st->dyn.moment;
-            batch_lane(k, mb->cd1, nd, r1);
-            batch_lane(k, mb->cd2, nd++, r2);
+            double *c = mb->cdot + (size_t)(nd / 4) * k * mb->rs + nd % 4 + off_d;
+            for (int j = 0; j < k; j++) {
+                c[(size_t)j * mb->rs] = r1[j];
+                c[(size_t)j * mb->rs + 4] = r2[j];
+            }
+            mb->pdot[nd] = (lane_put){nd, st->is_support ? &st->dyn.shear : &st->dyn.moment};
+            nd++;
         }
     }
+    mb->nw = nw;
+    mb->na = na;
+    mb->nd = nd;
 }
 
-/* The load lanes: the four flexibility rows (st->flex) of every site
- * that needs load sums (site_load_fields), in row order. */
+/* The load lanes and the section groups of the sites as they are now. */
 static void batch_load_lanes(vbi_sim *s, modal_batch *mb)
 {
-    const int nfe = s->b->n_dofs, ns = s->n_sites;
-    int nl = 0;
-    for (int i = 0; i < ns; i++) {
-        mb->l_first[i] = nl;
-        mb->l_n[i] = site_load_fields(s, &s->sites[i]) ? 4 : 0;
-        nl += mb->l_n[i];
-    }
-    mb->nl = nl;
+    const int nfe = s->b->n_dofs, ns = s->n_sites, corr = s->static_correction;
+    int nls = 0, need = 0;
     for (int i = 0; i < ns; i++)
-        for (int r = 0; r < mb->l_n[i]; r++)
+        if (site_load_fields(s, &s->sites[i])) {
+            mb->l_site[nls++] = i;
+            need |= site_load_fields(s, &s->sites[i]);
+        }
+    /* each element's load sites, in lane order */
+    for (int e = 0; e < s->b->n_elements; e++)
+        mb->e_first[e] = -1;
+    for (int l = nls - 1; l >= 0; l--) {
+        const int e = s->sites[mb->l_site[l]].op.element;
+        mb->l_next[l] = mb->e_first[e];
+        mb->e_first[e] = l;
+    }
+    const int NL = (nls + 3) & ~3;
+    mb->nls = nls;
+    mb->NL = NL;
+    memset(mb->it, 0, sizeof(double) * (size_t)nfe * 4 * (size_t)NL);
+    for (int l = 0; l < nls; l++) {
+        const site *st = &s->sites[mb->l_site[l]];
+        for (int r = 0; r < 4; r++)
             for (int g = 0; g < nfe; g++)
-                mb->it[(size_t)g * nl + mb->l_first[i] + r] = s->sites[i].flex[(size_t)r * nfe + g];
+                mb->it[(size_t)g * 4 * NL + (size_t)r * NL + l] = st->flex[(size_t)r * nfe + g];
+    }
+    mb->ng = mb->nps = mb->npd = 0;
+    for (int q = 0; q < 4; q++) {
+        if (!(need & (1 << q)))
+            continue;
+        const int gi = mb->ng++;
+        mb->gq[gi] = q;
+        double *sc = mb->sc + (size_t)gi * 4 * NL;
+        memset(sc, 0, sizeof(double) * 4 * (size_t)NL);
+        for (int l = 0; l < nls; l++) {
+            site *st = &s->sites[mb->l_site[l]];
+            const double *c = section_coefficients(&st->op, q);
+            for (int r = 0; r < 4; r++)
+                sc[(size_t)r * NL + l] = c[r];
+            if ((st->fields >> 4) & (1 << q))
+                mb->ps[mb->nps++] = (lane_put){gi * NL + l, solve_section_field_at(&st->sta, q)};
+            if (corr && (st->fields & (1 << q)))
+                mb->pd[mb->npd++] = (lane_put){gi * NL + l, solve_section_field_at(&st->dyn, q)};
+        }
+    }
 }
 
 /* The lane tables of the sites as they are now. */
@@ -485,7 +544,7 @@ static vbi_status modal_site_setup(vbi_sim *s, site *st, vbi_error *err)
     int cap = old ? 2 * old->cap : 4;
     if (cap < s->n_sites)
         cap = s->n_sites;
-    modal_batch *mb = batch_alloc(cap, s->k, s->b->n_dofs);
+    modal_batch *mb = batch_alloc(cap, s->k, s->b->n_dofs, s->b->n_elements);
     if (!mb)
         return vbi_error_set(err, VBI_ENOMEM, "out of memory for the response points");
     batch_free(s->mbatch);
@@ -606,91 +665,116 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
         dyn->moment += dot2_k(k, rmk, s->qd, rmm, s->qa);
 }
 
-/* out[l] = sum_j c_l[j] b[j] for the n lanes (batch_lane's layout), two
- * at a time, each lane summed as dot2_k(k, row, b, NULL, NULL) sums it
- * (from 0 in increasing j). */
-static void lanes_dot(int k, int n, const double *c, const double *b, double *out)
+/* The lanes of a step (modal_batch), in fours: with loads, the load sums of
+ * every load lane, the loads in order (per load f = sum_i N_i row[dof_i]
+ * from 0 in DOF order, then vs += f F0, vd += f F: solve_site_flex's sums)
+ * and from them each section group's fields (sum_r c_r ks_r from 0, as
+ * site_section; its moment and shear terms m_r (beta v) and alpha v of no
+ * velocity are exact zeros, which leave a sum from +0 as it is); then the
+ * modal dots of each chunk, one pass over the modes for all of them (per
+ * lane sum_j c_j b_j from 0 in increasing j, the moment and shear as
+ * sum_j (c1_j b_j + c2_j d_j): dot2_k's sums). Each lane the scalar path's
+ * operations in its order, so either clone gives the same bits. Not under
+ * Clang (the road filter's reason: vbi_road_ma_apply). */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
 {
-    for (int l = 0; l < n; l += 2) {
-        const double *cl = c + (size_t)l * k;
-        solve_v2 p = {0, 0};
-        for (int j = 0; j < k; j++, cl += 2)
-            p += solve_v2_load(cl) * b[j];
-        solve_v2_store(out + l, p);
-    }
-}
-
-/* lanes_dot of the same lanes with b and with d at once (one pass over c). */
-static void lanes_dot_pair(int k, int n, const double *c, const double *b, const double *d,
-                           double *outb, double *outd)
-{
-    for (int l = 0; l < n; l += 2) {
-        const double *cl = c + (size_t)l * k;
-        solve_v2 p = {0, 0}, q = p;
-        for (int j = 0; j < k; j++, cl += 2) {
-            const solve_v2 c0 = solve_v2_load(cl);
-            p += c0 * b[j];
-            q += c0 * d[j];
+    const int k = s->k, NL = mb->NL, nl = 4 * NL;
+    const modal_v4 zero = {0, 0, 0, 0};
+    modal_v4 u, v, x, y;
+    if (loaded) {
+        for (int q = 0; q < nl; q += 4) {
+            v4_put(mb->vs + q, &zero);
+            v4_put(mb->vd + q, &zero);
         }
-        solve_v2_store(outb + l, p);
-        solve_v2_store(outd + l, q);
-    }
-}
-
-/* The same for sum_j c1 b_j + c2 d_j, as dot2_k(k, row1, b, row2, d). */
-static void lanes_dot2(int k, int n, const double *c1, const double *b, const double *c2,
-                       const double *d, double *out)
-{
-    for (int l = 0; l < n; l += 2) {
-        const double *e = c1 + (size_t)l * k, *f = c2 + (size_t)l * k;
-        solve_v2 p = {0, 0};
-        for (int j = 0; j < k; j++, e += 2, f += 2)
-            p += solve_v2_load(e) * b[j] + solve_v2_load(f) * d[j];
-        solve_v2_store(out + l, p);
-    }
-}
-
-/* The load sums of every load lane (the sites' flexibility rows), the loads
- * in order: per load f = sum_i N_i row[dof_i] (from 0, in DOF order), then
- * vs += f F0, vd += f F, each lane as solve_site_flex forms its sums. */
-static void lanes_loads(vbi_sim *s, modal_batch *mb)
-{
-    const int nl = mb->nl;
-    for (int l = 0; l < nl; l++)
-        mb->vs[l] = mb->vd[l] = 0;
-    for (int l = 0; l < s->n_on; l++) {
-        const load_dofs *L = &s->ldofs[l];
-        const double F0 = s->sloads[l].force, F = s->loads[l].force;
-        if (L->n == 4) { /* an interior element: the four terms written out */
-            const double *r0 = mb->it + (size_t)L->dof[0] * nl,
-                         *r1 = mb->it + (size_t)L->dof[1] * nl,
-                         *r2 = mb->it + (size_t)L->dof[2] * nl,
-                         *r3 = mb->it + (size_t)L->dof[3] * nl;
-            const double N0 = L->N[0], N1 = L->N[1], N2 = L->N[2], N3 = L->N[3];
-            for (int q = 0; q < nl; q += 2) {
-                solve_v2 f = {0, 0};
-                f += solve_v2_load(r0 + q) * N0;
-                f += solve_v2_load(r1 + q) * N1;
-                f += solve_v2_load(r2 + q) * N2;
-                f += solve_v2_load(r3 + q) * N3;
-                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + f * F0);
-                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + f * F);
-            }
-        } else {
-            for (int q = 0; q < nl; q += 2) {
-                solve_v2 f = {0, 0};
-                for (int i = 0; i < L->n; i++)
-                    f += solve_v2_load(mb->it + (size_t)L->dof[i] * nl + q) * L->N[i];
-                solve_v2_store(mb->vs + q, solve_v2_load(mb->vs + q) + f * F0);
-                solve_v2_store(mb->vd + q, solve_v2_load(mb->vd + q) + f * F);
+        for (int l = 0; l < s->n_on; l++) {
+            const load_dofs *L = &s->ldofs[l];
+            const double F0 = s->sloads[l].force, F = s->loads[l].force;
+            if (L->n == 4) { /* an interior element: the four terms written out */
+                const double *r0 = mb->it + (size_t)L->dof[0] * nl,
+                             *r1 = mb->it + (size_t)L->dof[1] * nl,
+                             *r2 = mb->it + (size_t)L->dof[2] * nl,
+                             *r3 = mb->it + (size_t)L->dof[3] * nl;
+                const double N0 = L->N[0], N1 = L->N[1], N2 = L->N[2], N3 = L->N[3];
+                for (int q = 0; q < nl; q += 4) {
+                    modal_v4 f = zero;
+                    v4_get(&u, r0 + q);
+                    f += u * N0;
+                    v4_get(&u, r1 + q);
+                    f += u * N1;
+                    v4_get(&u, r2 + q);
+                    f += u * N2;
+                    v4_get(&u, r3 + q);
+                    f += u * N3;
+                    v4_get(&x, mb->vs + q);
+                    v4_get(&y, mb->vd + q);
+                    x += f * F0;
+                    y += f * F;
+                    v4_put(mb->vs + q, &x);
+                    v4_put(mb->vd + q, &y);
+                }
+            } else {
+                for (int q = 0; q < nl; q += 4) {
+                    modal_v4 f = zero;
+                    for (int i = 0; i < L->n; i++) {
+                        v4_get(&u, mb->it + (size_t)L->dof[i] * nl + q);
+                        f += u * L->N[i];
+                    }
+                    v4_get(&x, mb->vs + q);
+                    v4_get(&y, mb->vd + q);
+                    x += f * F0;
+                    y += f * F;
+                    v4_put(mb->vs + q, &x);
+                    v4_put(mb->vd + q, &y);
+                }
             }
         }
+        const int corr = s->static_correction;
+        for (int gi = 0; gi < mb->ng; gi++)
+            for (int l = 0; l < NL; l += 4) {
+                const double *c = mb->sc + (size_t)gi * 4 * NL + l;
+                modal_v4 gs = zero, gd = zero;
+                for (int r = 0; r < 4; r++) {
+                    v4_get(&u, c + (size_t)r * NL);
+                    v4_get(&x, mb->vs + (size_t)r * NL + l);
+                    gs += u * x;
+                    if (corr) {
+                        v4_get(&y, mb->vd + (size_t)r * NL + l);
+                        gd += u * y;
+                    }
+                }
+                v4_put(mb->gs + (size_t)gi * NL + l, &gs);
+                v4_put(mb->gd + (size_t)gi * NL + l, &gd);
+            }
+    }
+    const double *qw = s->qw, *xdd = s->xdd, *qd = s->qd, *qa = s->qa;
+    const int rs = mb->rs, oa = mb->wa ? 0 : 4, od = mb->wa ? 4 : 8;
+    for (int ch = 0; ch < mb->nch; ch++) {
+        const double *c = mb->cdot + (size_t)ch * k * rs;
+        modal_v4 pw = zero, pa = zero, pd = zero;
+        for (int j = 0; j < k; j++, c += rs) {
+            v4_get(&u, c);
+            v4_get(&v, c + oa);
+            v4_get(&x, c + od);
+            v4_get(&y, c + od + 4);
+            pw += u * qw[j];
+            pa += v * xdd[j];
+            pd += x * qd[j] + y * qa[j];
+        }
+        v4_put(mb->w + 4 * ch, &pw);
+        v4_put(mb->a + 4 * ch, &pa);
+        v4_put(mb->d + 4 * ch, &pd);
     }
 }
 
-/* Every site of a step in one call: the sites' lanes (modal_batch), each
- * site's response assembled from them as modal_site_response assembles it
- * and cached (st->step), the asked ones copied out. */
+/* Every site of a step in one call: the lanes (modal_lanes), each site's
+ * response assembled from them as modal_site_response assembles it (the
+ * fields asked for from 0, NaN in the others, the static parts and the
+ * corrected dynamic parts from the section lanes, or from site_section
+ * itself where a wheel is in the site's element, the modal dots added to
+ * them) and cached (st->step), the asked ones copied out. */
 static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn,
                                  vbi_section *sta, double *acc)
 {
@@ -699,39 +783,49 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
         return;
     if (s->sites_changed)
         batch_build(s);
-    const int k = s->k, loaded = s->n_on > 0, corr = s->static_correction;
-    if (loaded)
-        lanes_loads(s, mb);
-    if (mb->wa)
-        lanes_dot_pair(k, mb->nw, mb->cw, s->qw, s->xdd, mb->w, mb->a);
-    else {
-        lanes_dot(k, mb->nw, mb->cw, s->qw, mb->w);
-        lanes_dot(k, mb->na, mb->ca, s->xdd, mb->a);
-    }
-    lanes_dot2(k, mb->nd, mb->cd1, s->qd, mb->cd2, s->qa, mb->d);
-    /* each site's response as modal_site_response assembles it: the
-     * fields asked for from 0 (NaN in the others), the static parts from
-     * the load sums, the modal dots added to them */
+    const int loaded = s->n_on > 0;
+    modal_lanes(s, mb, loaded);
     for (int i = 0; i < s->n_sites; i++) {
         site *st = &s->sites[i];
         st->dyn = mb->dyn0[i];
         st->sta = mb->sta0[i];
         st->acc = NAN;
         st->step = s->step;
-        if (loaded && mb->l_n[i]) {
-            const int f = st->fields;
-            const double *ks = mb->vs + mb->l_first[i], *kd = mb->vd + mb->l_first[i];
-            site_section(s->b, &st->op, ks, s->sloads, s->n_on, (f >> 4) & 15, &st->sta);
-            if (corr)
-                site_section(s->b, &st->op, kd, s->loads, s->n_on, f & 15, &st->dyn);
+    }
+    if (loaded) {
+        for (int p = 0; p < mb->nps; p++)
+            *mb->ps[p].dst = mb->gs[mb->ps[p].src];
+        for (int p = 0; p < mb->npd; p++)
+            *mb->pd[p].dst = mb->gd[mb->pd[p].src];
+        /* a wheel in a load site's element: that site's sections by
+         * site_section, which takes vbi_section_apply's element terms then
+         * (once per element: the first of its loads) */
+        const int NL = mb->NL, corr = s->static_correction;
+        for (int i = 0; i < s->n_on; i++) {
+            const int e = s->sloads[i].element;
+            int seen = 0;
+            for (int j = 0; j < i; j++)
+                seen |= s->sloads[j].element == e;
+            for (int l = seen ? -1 : mb->e_first[e]; l >= 0; l = mb->l_next[l]) {
+                site *st = &s->sites[mb->l_site[l]];
+                const int f = st->fields;
+                double ks[4], kd[4];
+                for (int r = 0; r < 4; r++) {
+                    ks[r] = mb->vs[r * NL + l];
+                    kd[r] = mb->vd[r * NL + l];
+                }
+                site_section(s->b, &st->op, ks, s->sloads, s->n_on, (f >> 4) & 15, &st->sta);
+                if (corr)
+                    site_section(s->b, &st->op, kd, s->loads, s->n_on, f & 15, &st->dyn);
+            }
         }
     }
     for (int l = 0; l < mb->nw; l++)
-        *mb->pw[l] += mb->w[l];
+        *mb->pw[l].dst += mb->w[mb->pw[l].src];
     for (int l = 0; l < mb->na; l++)
-        *mb->pa[l] = mb->a[l];
+        *mb->pa[l].dst = mb->a[mb->pa[l].src];
     for (int l = 0; l < mb->nd; l++)
-        *mb->pd[l] += mb->d[l];
+        *mb->pdot[l].dst += mb->d[mb->pdot[l].src];
     for (int p = 0; p < n; p++) {
         const site *st = &s->sites[ids[p]];
         dyn[p] = st->dyn;
