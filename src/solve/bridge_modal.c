@@ -665,6 +665,18 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
         dyn->moment += dot2_k(k, rmk, s->qd, rmm, s->qa);
 }
 
+/* vs += f F0, vd += f F on lanes q..q+3 (a load's terms of the load sums). */
+static inline void add_load_sums(modal_batch *mb, int q, const modal_v4 *f, double F0, double F)
+{
+    modal_v4 x, y;
+    v4_get(&x, mb->vs + q);
+    v4_get(&y, mb->vd + q);
+    x += *f * F0;
+    y += *f * F;
+    v4_put(mb->vs + q, &x);
+    v4_put(mb->vd + q, &y);
+}
+
 /* The lanes of a step (modal_batch), in fours: with loads, the load sums of
  * every load lane, the loads in order (per load f = sum_i N_i row[dof_i]
  * from 0 in DOF order, then vs += f F0, vd += f F: solve_site_flex's sums)
@@ -708,12 +720,7 @@ static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
                     f += u * N2;
                     v4_get(&u, r3 + q);
                     f += u * N3;
-                    v4_get(&x, mb->vs + q);
-                    v4_get(&y, mb->vd + q);
-                    x += f * F0;
-                    y += f * F;
-                    v4_put(mb->vs + q, &x);
-                    v4_put(mb->vd + q, &y);
+                    add_load_sums(mb, q, &f, F0, F);
                 }
             } else {
                 for (int q = 0; q < nl; q += 4) {
@@ -722,12 +729,7 @@ static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
                         v4_get(&u, mb->it + (size_t)L->dof[i] * nl + q);
                         f += u * L->N[i];
                     }
-                    v4_get(&x, mb->vs + q);
-                    v4_get(&y, mb->vd + q);
-                    x += f * F0;
-                    y += f * F;
-                    v4_put(mb->vs + q, &x);
-                    v4_put(mb->vd + q, &y);
+                    add_load_sums(mb, q, &f, F0, F);
                 }
             }
         }
