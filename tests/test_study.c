@@ -390,6 +390,59 @@ static void test_scan_threads(void)
     free(b);
 }
 
+/* The scan makes its model and its roads at once on two threads: whatever
+ * fails, the error is the one the serial order meets first (the model's,
+ * else the road's), on one thread or two. A case source whose road
+ * realisations fail (scan_road asks for the job without a speed) and a
+ * base case that asks for more modes than its bridge has. */
+static vbi_status no_road_make(const vbi_case_source *src, const vbi_job *job, vbi_case *c,
+                               vbi_error *err)
+{
+    const vbi_case_source *inner = src->ctx;
+    if (!isfinite(job->speed))
+        return vbi_error_set(err, VBI_EINVAL, "no road for realization %d", job->realization);
+    return inner->make(inner, job, c, err);
+}
+
+static void test_scan_setup_errors(void)
+{
+    vbi_error err;
+    vbi_doc *doc;
+    CHECK_INT(vbi_doc_load("configs/seed.json", &doc, &err), VBI_OK);
+    vbi_case base;
+    vbi_case_source src;
+    CHECK_INT(vbi_doc_case_source(doc, &base, &src, &err), VBI_OK);
+    const double speeds[2] = {20, 25};
+    for (int bad_model = 0; bad_model < 2; bad_model++)
+        for (int bad_road = 0; bad_road < 2; bad_road++) {
+            if (!bad_model && !bad_road)
+                continue;
+            const int modes = base.analysis.modes;
+            if (bad_model)
+                base.analysis.modes = 100000;
+            const vbi_case_source failing = {no_road_make, &src, &base};
+            const vbi_case_source *s = bad_road ? &failing : &src;
+            char msg[2][VBI_ERROR_MSG_SIZE];
+            vbi_status st[2];
+            for (int t = 0; t < 2; t++) {
+                const vbi_study_run_opts opts = {t + 1, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+                vbi_scan_result r;
+                vbi_error_clear(&err);
+                st[t] = vbi_scan_run(s, speeds, 2, 2, NULL, 0, NULL, &opts, &r, &err);
+                snprintf(msg[t], sizeof msg[t], "%s", err.msg);
+                CHECK(r.stats == NULL);
+            }
+            base.analysis.modes = modes;
+            CHECK(st[0] != VBI_OK);
+            CHECK_INT(st[1], st[0]);
+            CHECK(!strcmp(msg[0], msg[1]));
+            CHECK(strstr(msg[0], bad_model ? "modes asked for" : "no road for realization 0") !=
+                  NULL);
+        }
+    vbi_case_free(&base);
+    vbi_doc_destroy(doc);
+}
+
 static void test_study_threads(void)
 {
     char *a = run_stripped(0, "study %s --json --threads 1 --out %s/th1", study_cfg, tmp);
@@ -1553,6 +1606,7 @@ int main(void)
     }
     write_configs();
     RUN(test_scan_threads);
+    RUN(test_scan_setup_errors);
     RUN(test_study_threads);
     RUN(test_sobol_threads);
     RUN(test_scan_content);

@@ -314,16 +314,42 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
         st = vbi_error_set(err, VBI_EINVAL, "vehicle: a scan needs a vehicle");
         goto done;
     }
-    /* One eigensolution for every speed: the mode needs do not depend on
-     * the speed. */
-    double fc;
-    st = vbi_model_for_case(cp, 0, &model, err);
-    if (!st)
-        st = vbi_case_cutoff_hz(cp, model, &fc, err);
-    for (int i = 0; i < nr && !st; i++)
-        st = scan_road(src, speeds, ns, i, &roads[i], err);
-    if (st)
+    /* One eigensolution for every speed (the mode needs do not depend on
+     * the speed) and one road per realisation. The two are independent, so
+     * with more than one thread they are made at once, the model on one
+     * thread and the roads on another, before the cases start: the
+     * eigensolution and the road synthesis are each about 1.5 ms of the
+     * seed case's set-up, which every other thread would otherwise wait
+     * for. Each is computed exactly as on one thread (the same calls, the
+     * same bits); the road planner and ARPACK hold their own locks
+     * (road_planner_lock, arpack_mutex). The error reported is the one the
+     * serial order meets first: the model's, else the first road's. */
+    double fc = 0;
+    vbi_status st_model = VBI_OK, st_road = VBI_OK;
+    vbi_error err_model, err_road;
+    vbi_error_clear(&err_model);
+    vbi_error_clear(&err_road);
+    const int set_up_threads = opts->threads == 1 ? 1 : 2;
+#pragma omp parallel sections num_threads(set_up_threads)
+    {
+#pragma omp section
+        {
+            st_model = vbi_model_for_case(cp, 0, &model, &err_model);
+            if (!st_model)
+                st_model = vbi_case_cutoff_hz(cp, model, &fc, &err_model);
+        }
+#pragma omp section
+        {
+            for (int i = 0; i < nr && !st_road; i++)
+                st_road = scan_road(src, speeds, ns, i, &roads[i], &err_road);
+        }
+    }
+    st = st_model ? st_model : st_road;
+    if (st) {
+        if (err)
+            *err = st_model ? err_model : err_road;
         goto done;
+    }
     vbi_scan_jobs(speeds, ns, nr, jobs);
     const long resumed = keep_done(opts, nj, no, res);
     vbi_jobs_config cfg = {src,  jobs,  nj,  (const char(*)[VBI_OUTPUT_NAME_SIZE])out->output_names,
