@@ -189,12 +189,13 @@ typedef struct scan_run {
 
 static int idle_meanwhile(const scan_run *r) { return r->foreign <= FOREIGN_MAX * r->c.wall; }
 
-/* All four probes at one level, fast or slow. */
-static int one_level(const double *p, double t_ref)
+/* All four probes at one level, fast or slow: bound is bench_level_bound
+ * of the session's probes. */
+static int one_level(const double *p, double bound)
 {
     int fast = 0;
     for (int i = 0; i < 4; i++)
-        fast += bench_speed_level(&p[i], 1, t_ref);
+        fast += bench_speed_level(&p[i], 1, bound);
     return fast == 0 || fast == 4;
 }
 
@@ -202,15 +203,28 @@ static int one_level(const double *p, double t_ref)
  * (bench.h), 1 if both were at the slow one, and no other process took
  * more than FOREIGN_MAX of a CPU meanwhile; else -1. A decision on the
  * calibration alone, never on the scan's own time. */
-static int run_level(const scan_run *r, double t_ref)
+static int run_level(const scan_run *r, double bound)
 {
-    if (!idle_meanwhile(r) || !one_level(r->probe, t_ref))
+    if (!idle_meanwhile(r) || !one_level(r->probe, bound))
         return -1;
-    return bench_speed_level(r->probe, 4, t_ref) ? 0 : 1;
+    return bench_speed_level(r->probe, 4, bound) ? 0 : 1;
 }
 
-/* s0 + s1: each vCPU's speed relative to the fast level, from the mean of
- * its probes before and after. */
+/* The level bound of the first n runs' probes (bench_level_bound). */
+static double runs_bound(const scan_run *runs, int n)
+{
+    double *p = malloc(sizeof(double) * 4 * (size_t)(n > 0 ? n : 1));
+    if (!p)
+        exit(1);
+    for (int i = 0; i < n; i++)
+        memcpy(p + 4 * i, runs[i].probe, sizeof runs[i].probe);
+    const double b = bench_level_bound(p, 4 * n);
+    free(p);
+    return b;
+}
+
+/* s0 + s1: each vCPU's speed relative to the fast level (t_ref, the
+ * session's least probe), from the mean of its probes before and after. */
 static double speed_sum(const scan_run *r, double t_ref)
 {
     return 2 * t_ref / (r->probe[0] + r->probe[2]) + 2 * t_ref / (r->probe[1] + r->probe[3]);
@@ -292,13 +306,15 @@ static void scan_pairs(const char *cli)
                 t_ref = fmin(t_ref, r->probe[i]);
         }
         int counted[K_N] = {0, 0, 0};
+        const double bound = runs_bound(runs, n);
         for (int i = 0; i < n; i++)
-            counted[runs[i].kind] += run_level(&runs[i], t_ref) == 0;
+            counted[runs[i].kind] += run_level(&runs[i], bound) == 0;
         if (rounds >= MIN_ROUNDS && counted[K_ONE] >= WANT && counted[K_TWO] >= WANT)
             break;
     }
-    /* everything below uses the final t_ref; level 0: all four probes
+    /* everything below uses the final bound; level 0: all four probes
      * fast, 1: all four slow (run_level) */
+    const double bound = runs_bound(runs, n);
     double all[K_N], gated[2][K_N], gated_cpu[2][K_N], w = INFINITY;
     int m[2][K_N];
     for (int k = 0; k < K_N; k++) {
@@ -310,14 +326,14 @@ static void scan_pairs(const char *cli)
     }
     for (int i = 0; i < n; i++) {
         const scan_run *r = &runs[i];
-        const int l = run_level(r, t_ref);
+        const int l = run_level(r, bound);
         all[r->kind] = fmin(all[r->kind], r->c.wall);
         if (l >= 0) {
             gated[l][r->kind] = fmin(gated[l][r->kind], r->c.wall);
             gated_cpu[l][r->kind] = fmin(gated_cpu[l][r->kind], r->c.cpu);
             m[l][r->kind]++;
         }
-        if (r->kind == K_ONE && idle_meanwhile(r) && one_level(r->probe, t_ref))
+        if (r->kind == K_ONE && idle_meanwhile(r) && one_level(r->probe, bound))
             w = fmin(w, r->c.wall * 0.5 * speed_sum(r, t_ref));
     }
     double corr[MAX_ROUNDS];
@@ -329,7 +345,7 @@ static void scan_pairs(const char *cli)
         const scan_run *r = &runs[i];
         if (r->kind == K_TWO && isfinite(w) && idle_meanwhile(r))
             corr[nc++] = 2 * w / (r->c.wall * speed_sum(r, t_ref));
-        const int l = run_level(r, t_ref);
+        const int l = run_level(r, bound);
         if (verbose)
             printf("    %-5s %8.1f %8.1f   %.2f %.2f  %.2f %.2f  %6.0f  %s\n", kind_name[r->kind],
                    1e3 * r->c.wall, 1e3 * r->c.cpu, r->probe[0] / t_ref, r->probe[1] / t_ref,
@@ -340,26 +356,42 @@ static void scan_pairs(const char *cli)
     for (int i = 1; i < nc; i++)
         best = fmax(best, corr[i]);
     const double med = nc ? bench_median(corr, nc) : NAN;
-    printf("  %d rounds; least probe t_ref %.3f ms (bench.h: 2.2-2.3 ms at this machine's fast "
-           "level)\n",
-           rounds, 1e3 * t_ref);
+    printf("  %d rounds; least probe t_ref %.3f ms (bench.h: about %.2f ms at this machine's "
+           "fast level); level bound %.3f ms (%.2f t_ref%s)\n",
+           rounds, 1e3 * t_ref, BENCH_PROBE_FAST_MS, 1e3 * bound, bound / t_ref,
+           isfinite(bound) ? "" : ": one level throughout, every idle run counts as fast");
     printf("  raw:       --threads 1 min %7.1f ms, --threads 2 min %7.1f ms: ratio of the minima "
            "%.3f\n",
            1e3 * all[K_ONE], 1e3 * all[K_TWO], all[K_ONE] / all[K_TWO]);
-    for (int l = 0; l < 2; l++)
+    for (int l = 0; l < 2; l++) {
         printf("  gated %s: %d, %d and %d runs (1, 2 threads, split) with both vCPUs at the %s "
-               "level and the machine idle:\n"
-               "             min %.1f, %.1f and %.1f ms; speed-up %.3f; ceiling T1 / T_split "
-               "%.3f, T_split / T2 %.3f;\n"
-               "             least CPU time %.1f, %.1f and %.1f ms\n",
-               l ? "slow" : "fast", m[l][K_ONE], m[l][K_TWO], m[l][K_SPLIT], l ? "slow" : "fast",
-               1e3 * gated[l][K_ONE], 1e3 * gated[l][K_TWO], 1e3 * gated[l][K_SPLIT],
-               gated[l][K_ONE] / gated[l][K_TWO], gated[l][K_ONE] / gated[l][K_SPLIT],
-               gated[l][K_SPLIT] / gated[l][K_TWO], 1e3 * gated_cpu[l][K_ONE],
-               1e3 * gated_cpu[l][K_TWO], 1e3 * gated_cpu[l][K_SPLIT]);
-    printf("  corrected: W = %.1f ms; 2 W / (T2 (s0 + s1)) median %.3f, best %.3f over %d "
-           "2-thread runs\n",
-           1e3 * w, med, best, nc);
+               "level and the machine idle",
+               l ? "slow" : "fast", m[l][K_ONE], m[l][K_TWO], m[l][K_SPLIT], l ? "slow" : "fast");
+        if (!m[l][K_ONE] || !m[l][K_TWO]) {
+            printf(": none counted\n");
+            continue;
+        }
+        printf(":\n             min %.1f and %.1f ms: speed-up %.3f; ", 1e3 * gated[l][K_ONE],
+               1e3 * gated[l][K_TWO], gated[l][K_ONE] / gated[l][K_TWO]);
+        if (m[l][K_SPLIT])
+            printf("split min %.1f ms: ceiling T1 / T_split %.3f, T_split / T2 %.3f;\n",
+                   1e3 * gated[l][K_SPLIT], gated[l][K_ONE] / gated[l][K_SPLIT],
+                   gated[l][K_SPLIT] / gated[l][K_TWO]);
+        else
+            printf("no split run counted;\n");
+        printf("             least CPU time %.1f, %.1f", 1e3 * gated_cpu[l][K_ONE],
+               1e3 * gated_cpu[l][K_TWO]);
+        if (m[l][K_SPLIT])
+            printf(" and %.1f", 1e3 * gated_cpu[l][K_SPLIT]);
+        printf(" ms\n");
+    }
+    if (nc)
+        printf("  corrected: W = %.1f ms; 2 W / (T2 (s0 + s1)) median %.3f, best %.3f over %d "
+               "2-thread runs\n",
+               1e3 * w, med, best, nc);
+    else
+        printf("  corrected: none counted (no 1-thread run at one level, or no 2-thread run, on "
+               "an idle machine)\n");
     printf("  load average after: %.2f\n", bench_load());
     /* the gated ratio: see above for why this one */
     bench_figure("scan121_two_thread_speedup",

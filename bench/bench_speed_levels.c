@@ -1,17 +1,22 @@
-/* The two speed levels of this machine's vCPUs, and why bench.h's probe is
- * a piece of vbi's own work rather than a generic loop.
+/* The two speed levels of this machine's vCPUs, and the validation of
+ * bench.h's probe (bench_probe: bench_kernel, a frozen workload of its own)
+ * against what it stands for, vbi's own run time.
  *
- * ROUNDS rounds (default 300) about 45 ms apart; in each, on cpu 0 then
- * cpu 1 (the thread pinned), three generic loops and then bench_probe
- * (one modal run of the seed case at dt = 2 ms, thread CPU time):
+ * ROUNDS rounds (default 300) about 30 ms apart; in each, on cpu 0 then
+ * cpu 1 (the thread pinned), three generic loops, then bench_probe, then
+ * the reference: one modal run of the seed case at dt = 2 ms through the
+ * library under test (vbi_run, histories off, the lesser thread CPU time of
+ * two back to back; what bench.h's probe was until session 6):
  *   chain   a latency-bound integer multiply-add chain, ns per link;
  *   libm    sin and exp of a running argument, ns per pair;
  *   stream  a read-modify-write pass over 64 kB, ns per element.
- * Printed: the probe's distribution relative to its least value (the
- * levels and the gap BENCH_FAST_FACTOR sits in), the share of rounds at
- * the fast level per vCPU and for both at once, how long a level lasts,
- * and each generic loop's correlation with the probe and its median at
- * either level. With VBI_BENCH_RUNS=1 every round's line too.
+ * Printed: the probe's and the run's distributions relative to their least
+ * value (the two levels), the bound bench_level_bound draws between them
+ * and the share of rounds at the fast level per vCPU and for both at once,
+ * how long a level lasts, the probe's correlation with the run (Pearson, of
+ * the logarithms) and how often the two put a sample at the same level,
+ * and each generic loop's correlation with the run and its median at either
+ * level. With VBI_BENCH_RUNS=1 every round's line too.
  *
  *   bench_speed_levels [ROUNDS]      (from the repository root) */
 #define _GNU_SOURCE
@@ -78,12 +83,26 @@ static double least3(double (*f)(void))
     return b;
 }
 
-static int pin(int cpu)
+/* The reference: vbi's modal run of the seed case at dt = 2 ms, histories
+ * off, the lesser thread CPU time of two back to back (s). */
+static vbi_case ref_case;
+static vbi_model *ref_model;
+
+static double vbi_run_time(void)
 {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    return sched_setaffinity(0, sizeof one, &one);
+    double best = INFINITY;
+    for (int k = 0; k < 2; k++) {
+        vbi_results r;
+        vbi_error e;
+        const double t0 = bench_thread_cpu();
+        if (vbi_run(&ref_case, ref_model, NULL, &r, &e)) {
+            fprintf(stderr, "bench_speed_levels: %s\n", e.msg);
+            exit(1);
+        }
+        best = fmin(best, bench_thread_cpu() - t0);
+        vbi_results_free(&r);
+    }
+    return best;
 }
 
 static double correlation(const double *x, const double *y, int n)
@@ -101,107 +120,172 @@ static double correlation(const double *x, const double *y, int n)
     return sxx > 0 && syy > 0 ? sxy / sqrt(sxx * syy) : NAN;
 }
 
+static double least(const double *v, int n)
+{
+    double m = INFINITY;
+    for (int i = 0; i < n; i++)
+        m = fmin(m, v[i]);
+    return m;
+}
+
+/* two histograms side by side: a / least(a) and b / least(b) */
+static void histograms(const double *a, const double *b, int n)
+{
+    enum { BINS = 24 };
+    int ha[BINS + 1] = {0}, hb[BINS + 1] = {0};
+    const double la = least(a, n), lb = least(b, n);
+    for (int i = 0; i < n; i++) {
+        const int ba = (int)((a[i] / la - 1.0) / 0.05), bb = (int)((b[i] / lb - 1.0) / 0.05);
+        ha[ba < 0 ? 0 : ba > BINS ? BINS : ba]++;
+        hb[bb < 0 ? 0 : bb > BINS ? BINS : bb]++;
+    }
+    printf("  / least, bins of 0.05   probe (bench_kernel)                       vbi run\n");
+    for (int k = 0; k <= BINS; k++) {
+        char bar[2][41];
+        const int h[2] = {ha[k], hb[k]};
+        for (int s = 0; s < 2; s++) {
+            int m = 0;
+            for (int j = 0; j < h[s] && m < 40; j += 3)
+                bar[s][m++] = '#';
+            bar[s][m] = '\0';
+        }
+        if (k < BINS)
+            printf("    %.2f-%.2f %5d %-40s %5d %s\n", 1 + 0.05 * k, 1.05 + 0.05 * k, ha[k],
+                   bar[0], hb[k], bar[1]);
+        else
+            printf("    >= %.2f   %5d %-40s %5d %s\n", 1 + 0.05 * k, ha[k], bar[0], hb[k],
+                   bar[1]);
+    }
+}
+
 int main(int argc, char **argv)
 {
     vbi_blas_single_thread();
     const int rounds = argc > 1 && atoi(argv[1]) > 0 ? atoi(argv[1]) : 300;
     const int verbose = getenv("VBI_BENCH_RUNS") && atoi(getenv("VBI_BENCH_RUNS")) > 0;
     const int n = 2 * rounds; /* one sample per vCPU per round */
-    double *probe = malloc(sizeof(double) * (size_t)n), *g[N_GENERIC], *tmp;
-    tmp = malloc(sizeof(double) * (size_t)n);
-    if (!probe || !tmp)
+    double *probe = malloc(sizeof(double) * (size_t)n), *run = malloc(sizeof(double) * (size_t)n);
+    double *tmp = malloc(sizeof(double) * (size_t)n), *lp = malloc(sizeof(double) * (size_t)n);
+    double *lr = malloc(sizeof(double) * (size_t)n), *g[N_GENERIC];
+    if (!probe || !run || !tmp || !lp || !lr)
         return 1;
     for (int k = 0; k < N_GENERIC; k++)
         if (!(g[k] = malloc(sizeof(double) * (size_t)n)))
             return 1;
     double (*const loops[N_GENERIC])(void) = {loop_chain, loop_libm, loop_stream};
+    {
+        const char *const sets[] = {"output.histories=false", "analysis.dt=0.002", NULL};
+        vbi_doc *d = bench_doc(sets);
+        vbi_error e;
+        bench_case(d, &ref_case);
+        vbi_doc_destroy(d);
+        if (vbi_model_for_case(&ref_case, 0, &ref_model, &e)) {
+            fprintf(stderr, "bench_speed_levels: %s\n", e.msg);
+            return 1;
+        }
+    }
     printf("speed levels of the vCPUs: %d rounds, load %.2f\n", rounds, bench_load());
-    bench_probe(0); /* builds the probe's case */
     const double t_start = bench_now();
     for (int r = 0; r < rounds; r++) {
         for (int cpu = 0; cpu < 2; cpu++) {
             const int i = 2 * r + cpu;
-            if (pin(cpu) != 0) {
+            if (bench_pin(cpu) != 0) {
                 fprintf(stderr, "bench_speed_levels: cannot pin to cpu %d\n", cpu);
                 return 1;
             }
             for (int k = 0; k < N_GENERIC; k++)
                 g[k][i] = least3(loops[k]);
             probe[i] = bench_probe(cpu);
+            run[i] = vbi_run_time();
         }
         if (verbose)
-            printf("  round %3d t %6.2f s  cpu0 probe %.3f ms chain %.3f libm %.2f stream %.3f"
-                   "  cpu1 probe %.3f ms chain %.3f libm %.2f stream %.3f\n",
-                   r, bench_now() - t_start, 1e3 * probe[2 * r], g[0][2 * r], g[1][2 * r],
-                   g[2][2 * r], 1e3 * probe[2 * r + 1], g[0][2 * r + 1], g[1][2 * r + 1],
-                   g[2][2 * r + 1]);
+            for (int cpu = 0; cpu < 2; cpu++) {
+                const int i = 2 * r + cpu;
+                printf("  round %3d t %6.2f s cpu%d probe %.4f ms run %.4f ms chain %.3f "
+                       "libm %.2f stream %.3f\n",
+                       r, bench_now() - t_start, cpu, 1e3 * probe[i], 1e3 * run[i], g[0][i],
+                       g[1][i], g[2][i]);
+            }
         const struct timespec pause = {0, 30000000};
         nanosleep(&pause, NULL);
     }
     const double span = bench_now() - t_start;
-    double t_ref = INFINITY;
-    for (int i = 0; i < n; i++)
-        t_ref = fmin(t_ref, probe[i]);
-    printf("  %.1f s; least probe t_ref %.3f ms (modal run of the seed case, dt 2 ms, thread "
-           "CPU)\n",
-           span, 1e3 * t_ref);
+    const double bound = bench_level_bound(probe, n), rbound = bench_level_bound(run, n);
+    printf("  %.1f s; least probe %.3f ms (bench_kernel), least run %.3f ms (vbi run of the "
+           "seed case, dt 2 ms)\n",
+           span, 1e3 * least(probe, n), 1e3 * least(run, n));
+    histograms(probe, run, n);
+    printf("  level bound (bench_level_bound): probe %.3f ms (%.2f x its least), run %.3f ms "
+           "(%.2f x)\n",
+           1e3 * bound, bound / least(probe, n), 1e3 * rbound, rbound / least(run, n));
 
-    /* distribution of probe / t_ref in bins of 0.05 */
-    enum { BINS = 24 };
-    int hist[BINS + 1] = {0};
-    for (int i = 0; i < n; i++) {
-        const int b = (int)((probe[i] / t_ref - 1.0) / 0.05);
-        hist[b < 0 ? 0 : b > BINS ? BINS : b]++;
-    }
-    printf("  probe / t_ref (both vCPUs), bins of 0.05:\n");
-    for (int b = 0; b <= BINS; b++) {
-        if (b < BINS)
-            printf("    %.2f-%.2f %4d ", 1 + 0.05 * b, 1.05 + 0.05 * b, hist[b]);
-        else
-            printf("    >= %.2f   %4d ", 1 + 0.05 * b, hist[b]);
-        for (int k = 0; k < hist[b] && k < 80; k += 2)
-            putchar('#');
-        putchar('\n');
-    }
-
-    /* share at the fast level, and run lengths of a level per vCPU */
-    int fast[2] = {0, 0}, both = 0, changes[2] = {0, 0};
+    /* share at the fast level, run lengths of a level per vCPU */
+    int fast[2] = {0, 0}, both = 0, changes[2] = {0, 0}, agree = 0, pf = 0, rf = 0;
     for (int r = 0; r < rounds; r++) {
         int f[2];
         for (int cpu = 0; cpu < 2; cpu++) {
-            f[cpu] = bench_speed_level(&probe[2 * r + cpu], 1, t_ref);
+            const int i = 2 * r + cpu;
+            f[cpu] = probe[i] <= bound;
             fast[cpu] += f[cpu];
-            if (r > 0 && f[cpu] != bench_speed_level(&probe[2 * (r - 1) + cpu], 1, t_ref))
+            if (r > 0 && f[cpu] != (probe[i - 2] <= bound))
                 changes[cpu]++;
+            agree += (probe[i] <= bound) == (run[i] <= rbound);
+            pf += probe[i] <= bound;
+            rf += run[i] <= rbound;
         }
         both += f[0] && f[1];
     }
-    printf("  at the fast level (probe <= %.2f t_ref): cpu0 %d, cpu1 %d, both %d of %d rounds;\n"
+    printf("  at the fast level by the probe: cpu0 %d, cpu1 %d, both %d of %d rounds;\n"
            "  level changes cpu0 %d, cpu1 %d (a level lasts %.2f and %.2f s on average)\n",
-           BENCH_FAST_FACTOR, fast[0], fast[1], both, rounds, changes[0], changes[1],
-           span / (changes[0] + 1), span / (changes[1] + 1));
+           fast[0], fast[1], both, rounds, changes[0], changes[1], span / (changes[0] + 1),
+           span / (changes[1] + 1));
+    for (int i = 0; i < n; i++) {
+        lp[i] = log(probe[i]);
+        lr[i] = log(run[i]);
+    }
+    int nf = 0, ns = 0;
+    for (int i = 0; i < n; i++)
+        if (probe[i] <= bound)
+            tmp[nf++] = run[i];
+    const double run_fast = nf ? bench_median(tmp, nf) : NAN;
+    for (int i = 0; i < n; i++)
+        if (!(probe[i] <= bound))
+            tmp[ns++] = run[i];
+    const double run_slow = ns ? bench_median(tmp, ns) : NAN;
+    printf("  the probe against vbi's run (same vCPU, just before it), %d samples:\n"
+           "    correlation of the logarithms %.3f;\n"
+           "    the same level by each one's own bound in %d (%.1f %%): fast by the probe %d, by "
+           "the run %d;\n"
+           "    the run's median at the probe's fast level %.3f ms (%d), at its slow level %.3f "
+           "ms (%d): ratio %.2f\n",
+           n, correlation(lp, lr, n), agree, 100.0 * agree / n, pf, rf, 1e3 * run_fast, nf,
+           1e3 * run_slow, ns, run_slow / run_fast);
 
-    /* the generic loops against the probe */
-    printf("  generic loops against the probe (pinned to the same vCPU just before it):\n");
+    printf("  generic loops against vbi's run (pinned to the same vCPU just before it; levels "
+           "by the run):\n");
     for (int k = 0; k < N_GENERIC; k++) {
-        int nf = 0, ns = 0;
-        double *f = tmp, *s = tmp; /* one after the other */
+        int mf = 0, ms = 0;
         for (int i = 0; i < n; i++)
-            if (bench_speed_level(&probe[i], 1, t_ref))
-                f[nf++] = g[k][i];
-        const double med_fast = nf ? bench_median(f, nf) : NAN;
+            if (run[i] <= rbound)
+                tmp[mf++] = g[k][i];
+        const double med_fast = mf ? bench_median(tmp, mf) : NAN;
         for (int i = 0; i < n; i++)
-            if (!bench_speed_level(&probe[i], 1, t_ref))
-                s[ns++] = g[k][i];
-        const double med_slow = ns ? bench_median(s, ns) : NAN;
+            if (!(run[i] <= rbound))
+                tmp[ms++] = g[k][i];
+        const double med_slow = ms ? bench_median(tmp, ms) : NAN;
         printf("    %-6s correlation %6.3f  median ns at the fast level %7.3f (%d), at the slow "
                "%7.3f (%d): ratio %.2f\n",
-               generic_name[k], correlation(g[k], probe, n), med_fast, nf, med_slow, ns,
+               generic_name[k], correlation(g[k], run, n), med_fast, mf, med_slow, ms,
                med_slow / med_fast);
     }
     for (int k = 0; k < N_GENERIC; k++)
         free(g[k]);
     free(probe);
+    free(run);
     free(tmp);
+    free(lp);
+    free(lr);
+    vbi_model_destroy(ref_model);
+    vbi_case_free(&ref_case);
     return 0;
 }

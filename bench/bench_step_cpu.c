@@ -22,8 +22,8 @@
  * Each repetition runs pinned to one vCPU (cpu 0 and 1 in turn) between
  * two bench_probe calls on it (bench.h): beside each figure, how many
  * repetitions had both probes at the session's fast level, their least
- * time, and the least probe t_ref (2.2-2.3 ms when the session saw this
- * machine's fast level at all).
+ * time, and the least probe t_ref (about BENCH_PROBE_FAST_MS when the
+ * session saw this machine's fast level at all).
  *
  *   bench_step_cpu REPS      (from the repository root) */
 #define _GNU_SOURCE
@@ -32,13 +32,6 @@
 #include <time.h>
 
 #include "bench.h"
-
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct timing {
     double run, step; /* s per step: whole vbi_run, integration only */
@@ -85,12 +78,12 @@ static timing per_step(const char *const *sets, int reps)
             exit(1);
         before[r] = bench_probe(cpu);
         vbi_results res;
-        const double t0 = cpu_now();
+        const double t0 = bench_thread_cpu();
         if (vbi_run(&c, m, NULL, &res, &err)) {
             fprintf(stderr, "bench_step_cpu: %s\n", err.msg);
             exit(1);
         }
-        const double t = cpu_now() - t0;
+        const double t = bench_thread_cpu() - t0;
         best.steps = res.steps;
         /* steps + 1 observations (step 0 too), steps integrations */
         if (t / (double)(res.steps + 1) < best.run)
@@ -155,7 +148,10 @@ int main(int argc, char **argv)
         int fast;
         const double *v = all[k]->sample;
         const double m = bench_fast_min(v, v + n, v + 2 * n, n, t_ref, &fast);
-        printf("%-17s %8.3f us/step  (%d of %d repetitions)\n", label[k], 1e6 * m, fast, n);
+        if (fast)
+            printf("%-17s %8.3f us/step  (%d of %d repetitions)\n", label[k], 1e6 * m, fast, n);
+        else
+            printf("%-17s none counted (0 of %d repetitions)\n", label[k], n);
     }
     printf("figure: modal_step_10modes_us %.3f us goal <= 0.25\n", 1e6 * a.step);
     printf("figure: fem_step_100el_us %.3f us goal <= 4\n", 1e6 * d.step);
