@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "bench.h"
+#include "cli/heap_page.h"
 #include "cli/memory.h"
 #include "vbi/road.h"
 #include "vbi/sim.h"
@@ -52,6 +53,7 @@ static int child(int phases)
     flt[0] = thread_faults();
     cpu[0] = bench_thread_cpu();
     wall[0] = bench_now();
+    cli_heap_huge_page(); /* as cmd_run does first, inside the clocks */
     vbi_doc *d;
     vbi_case c;
     if (vbi_doc_load("configs/seed.json", &d, &e) || vbi_doc_to_case(d, &c, &e))
@@ -103,6 +105,7 @@ static int child_run(void)
     vbi_blas_single_thread();
     vbi_error e;
     const double w0 = bench_now();
+    cli_heap_huge_page();
     vbi_doc *d;
     vbi_case c;
     if (vbi_doc_load("configs/seed.json", &d, &e) || vbi_doc_to_case(d, &c, &e))

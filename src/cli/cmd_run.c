@@ -1,9 +1,11 @@
 /* vbi run: one simulation, a table or SPEC §5's JSON, optional CSV histories. */
+#define _DEFAULT_SOURCE /* cli/heap_page.h: sbrk, madvise */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli/cli.h"
+#include "cli/heap_page.h"
 #include "cli/plot.h"
 #include "cli/shared.h"
 #include "vbi/output.h"
@@ -139,6 +141,7 @@ vbi_status cli_run_write_out(const char *dir, const vbi_doc *doc, const vbi_resu
 
 int cmd_run(const cli_opts *o)
 {
+    cli_heap_huge_page(); /* the set-up's heap in one huge page (cli/heap_page.h) */
     vbi_error err;
     vbi_doc *doc;
     vbi_case c;
