@@ -82,11 +82,16 @@ static void setup_warnings(const vbi_sim *s, double fcut, vbi_results *r)
                          le_max, dmin);
 }
 
-/* The recorder's sites as stepper site ids, and the responses of a step. */
+/* The recorder's sites as stepper site ids, and the responses of a step;
+ * the step view, whose arrays stay where they are for the whole run (the
+ * per-step fields set by observe). */
 typedef struct views {
+    int n; /* the recorder's sites */
     int *ids;
     vbi_section *dyn; /* n dynamic, then n static */
     double *acc;
+    int energy; /* the view carries the bridge energy (histories) */
+    vbi_step_view v;
 } views;
 
 /* The recorder for this stepper, its sites registered with the stepper. */
@@ -114,24 +119,28 @@ static vbi_status make_recorder(vbi_sim *s, double fcut, vbi_recorder **rec, vie
                               : vbi_sim_add_site(s, rs[p].x, rs[p].side, &vw->ids[p], err);
     for (int p = 0; p < n && !st; p++)
         vbi_sim_site_restrict(s, vw->ids[p], rs[p].fields);
+    vw->n = n;
+    vw->energy = vbi_recorder_wants_energy(*rec);
+    const vbi_step_view v = {0,       0,       1,      s->force_view, s->on_view, s->lost_view,
+                             vw->dyn, vw->dyn + n, vw->acc, s->xdd + s->nb, 0,     1};
+    vw->v = v;
     return st;
 }
 
 /* Show the current step to the recorder. */
-static void observe(vbi_sim *s, vbi_recorder *rec, const views *vw)
+static void observe(vbi_sim *s, vbi_recorder *rec, views *vw)
 {
-    const int n = vbi_recorder_site_count(rec);
     /* until a wheel reaches the bridge every response is zero: the arrays
      * (zeroed at the start) stay as they are */
     if (s->bridge_live)
-        solve_site_responses(s, n, vw->ids, vw->dyn, vw->dyn + n, vw->acc);
-    const vbi_step_view v = {s->step,     vbi_sim_time(s), s->step <= s->n_exit,
-                             s->force_view, s->on_view,    s->lost_view,
-                             vw->dyn,     vw->dyn + n,     vw->acc,
-                             s->xdd + s->nb,
-                             vbi_recorder_wants_energy(rec) ? s->ops->energy(s) : 0,
-                             !s->bridge_live};
-    vbi_recorder_observe(rec, &v);
+        solve_site_responses(s, vw->n, vw->ids, vw->dyn, vw->dyn + vw->n, vw->acc);
+    vbi_step_view *v = &vw->v;
+    v->step = s->step;
+    v->t = (double)s->step * s->dt; /* vbi_sim_time */
+    v->vehicles_on = s->step <= s->n_exit;
+    v->bridge_energy = vw->energy ? s->ops->energy(s) : 0;
+    v->responses_zero = !s->bridge_live;
+    vbi_recorder_observe(rec, v);
 }
 
 vbi_status vbi_run(const vbi_case *c, const vbi_model *model, const vbi_road *road,
@@ -141,7 +150,8 @@ vbi_status vbi_run(const vbi_case *c, const vbi_model *model, const vbi_road *ro
     memset(r, 0, sizeof *r);
     vbi_sim *s = NULL;
     vbi_recorder *rec = NULL;
-    views vw = {NULL, NULL, NULL};
+    views vw;
+    memset(&vw, 0, sizeof vw);
     vbi_status st = vbi_sim_create(c, model, road, &s, err);
     if (st)
         goto done;
