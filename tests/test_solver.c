@@ -1473,6 +1473,68 @@ static void sixty_axle_train(void)
     }
 }
 
+/* The modal path's pairs of tyre contacts keep their contact vectors side by
+ * side (contact.h2) for the contact solve's two-lane dot products: at every
+ * step with both wheels of a pair on the bridge, through every element
+ * change and while one wheel is on and the other not, each lane is that
+ * wheel's h bit for bit (the copy made when h is made, not a stale one of an
+ * earlier element). The seed case (no tyre dashpots: the pair's dot
+ * products take the lanes) and a lorry with a dashpot on its front tyre
+ * (its pair never takes them, h2 is kept all the same). */
+static void contact_pairs_follow_h(void)
+{
+    const char *cases[2] = {NULL, "{ \"vehicle\": { \"name\": \"damped\", \"bodies\": [ { \"name\":"
+                                   " \"b\", \"mass\": 16300, \"pitch_inertia\": 5.7e4, \"x\": 2.2 } ],"
+                                   " \"axles\": [ { \"x\": 0, \"mass\": 1150, \"tyre_k\": 3.3e6,"
+                                   " \"tyre_c\": 3.7e3, \"suspension\": { \"body\": \"b\", \"k\": 1.6e6,"
+                                   " \"c\": 2.4e4 } }, { \"x\": 4.4, \"mass\": 1270, \"tyre_k\": 3.2e6,"
+                                   " \"tyre_c\": 0, \"suspension\": { \"body\": \"b\", \"k\": 1.9e6,"
+                                   " \"c\": 2.9e4 } } ] },"
+                                   " \"bridge\": { \"spans\": [23.7], \"elements_per_span\": 14,"
+                                   " \"EI\": 1.9e10, \"mass_per_length\": 3300 },"
+                                   " \"analysis\": { \"speed_kmh\": 71, \"solver\": \"modal\", \"modes\": 7,"
+                                   " \"free_vibration\": 0.2 } }"};
+    for (int k = 0; k < 2; k++) {
+        vbi_error err = {VBI_OK, ""};
+        vbi_doc *doc = NULL;
+        vbi_case c;
+        memset(&c, 0, sizeof c);
+        vbi_status st = cases[k] ? vbi_doc_parse(cases[k], "case.json", ".", &doc, &err)
+                                 : vbi_doc_load(NULL, &doc, &err);
+        if (!st)
+            st = vbi_doc_to_case(doc, &c, &err);
+        vbi_doc_destroy(doc);
+        if (st)
+            fprintf(stderr, "case: %s\n", err.msg);
+        CHECK_INT(st, VBI_OK);
+        vbi_sim *s = NULL;
+        if (!st)
+            CHECK_INT(vbi_sim_create(&c, NULL, NULL, &s, &err), VBI_OK);
+        if (s) {
+            CHECK(s->nc == 2 && s->ct[0].h2 && s->ct[1].h2 == s->ct[0].h2 + 1);
+            long both = 0, one = 0, moves = 0, bad = 0;
+            int e0 = -1;
+            while (!vbi_sim_done(s) && vbi_sim_vehicles_on(s)) {
+                CHECK_INT(vbi_sim_step(s, 1, &err), VBI_OK);
+                const contact *a = &s->ct[0], *b = &s->ct[1];
+                one += (a->m > 0) != (b->m > 0);
+                if (!(a->m > 0 && b->m > 0))
+                    continue;
+                both++;
+                moves += a->loc.element != e0;
+                e0 = a->loc.element;
+                for (int i = 0; i < 2; i++)
+                    for (int j = 0; j < s->ct[i].m; j++)
+                        bad += memcmp(&s->ct[i].h2[2 * j], &s->ct[i].h[j], sizeof(double)) != 0;
+            }
+            CHECK(both > 100 && one > 10 && moves > 10); /* the cases cross the bridge */
+            CHECK_INT(bad, 0);
+        }
+        vbi_sim_destroy(s);
+        vbi_case_free(&c);
+    }
+}
+
 int main(void)
 {
     RUN(moving_force_against_fryba);
@@ -1500,5 +1562,6 @@ int main(void)
     RUN(minus_x_mirrors_plus_x);
     RUN(meeting_forces_superpose);
     RUN(shortcuts_are_bitwise);
+    RUN(contact_pairs_follow_h);
     return harness_finish();
 }

@@ -11,6 +11,7 @@
 #include "solve/sim_internal.h"
 
 
+
 static vbi_status modal_setup(vbi_sim *s, vbi_error *err)
 {
     const vbi_bridge *b = s->b;
@@ -222,6 +223,7 @@ static vbi_status modal_initial_acceleration(vbi_sim *s, vbi_error *err)
  * modes when corrected, or less Phi^T F (pure superposition) when not.
  * Omega^-2 Phi^T F is phiF / bw2, a quotient as when issue 17 began (the
  * product by 1 / bw2 rounds differently). */
+SOLVE_CLONES
 static void modal_prepare_responses(vbi_sim *s)
 {
     const int k = s->k;
@@ -237,17 +239,26 @@ static void modal_prepare_responses(vbi_sim *s)
          * their order (phiF from 0, the wheels in order) */
         const contact *c0 = &s->ct[s->on[0]], *c1 = &s->ct[s->on[1]];
         const double *restrict h0 = c0->h, *restrict h1 = c1->h, F0 = c0->force, F1 = c1->force;
-        const solve_v2 zero = {0, 0};
+        const solve_v4 zero = {0, 0, 0, 0};
         int j = 0;
-        for (; j + 2 <= k; j += 2) {
-            const solve_v2 f = (zero - solve_v2_load(h0 + j) * F0) - solve_v2_load(h1 + j) * F1;
-            const solve_v2 fs = f / solve_v2_load(bw2 + j), v = solve_v2_load(xd + j);
-            const solve_v2 w = solve_v2_load(x + j) - corr * fs;
-            solve_v2_store(phiF + j, f);
-            solve_v2_store(phiFs + j, fs);
-            solve_v2_store(qw + j, w);
-            solve_v2_store(qd + j, w + be * v);
-            solve_v2_store(qa + j, solve_v2_load(xdd + j) + al * v - uncorr * f);
+        for (; j + 4 <= k; j += 4) { /* four modes a pass (solve_v4), the rest one by one */
+            solve_v4 a, b, v, w;
+            solve_v4_get(&a, h0 + j);
+            solve_v4_get(&b, h1 + j);
+            const solve_v4 f = (zero - a * F0) - b * F1;
+            solve_v4_get(&a, bw2 + j);
+            const solve_v4 fs = f / a;
+            solve_v4_get(&v, xd + j);
+            solve_v4_get(&w, x + j);
+            w -= corr * fs;
+            solve_v4_put(phiF + j, &f);
+            solve_v4_put(phiFs + j, &fs);
+            solve_v4_put(qw + j, &w);
+            w += be * v;
+            solve_v4_put(qd + j, &w);
+            solve_v4_get(&a, xdd + j);
+            a = a + al * v - uncorr * f;
+            solve_v4_put(qa + j, &a);
         }
         for (; j < k; j++) {
             phiF[j] = (0.0 - h0[j] * F0) - h1[j] * F1;
@@ -294,18 +305,10 @@ static void modal_prepare_responses(vbi_sim *s)
  * restricted (sites_changed) into storage grown when a site was added
  * (modal_site_setup).
  *
- * Lanes come in fours (modal_v4): the load sites (those needing load sums,
+ * Lanes come in fours (solve_v4, sim_internal.h): the load sites (those needing load sums,
  * site_load_fields) padded to a multiple of four, NL, and the dot products
  * in chunks of four sites. Padding lanes have zero coefficients and their
  * values go nowhere. */
-typedef double modal_v4 __attribute__((vector_size(4 * sizeof(double))));
-
-/* Loads and stores through pointers: a 32-byte vector passed by value
- * would change the ABI between the clones (-Wpsabi). */
-static inline void v4_get(modal_v4 *v, const double *p) { memcpy(v, p, sizeof *v); }
-
-static inline void v4_put(double *p, const modal_v4 *v) { memcpy(p, v, sizeof *v); }
-
 /* Lane value src written (or added) to *dst: a site's cached field. */
 typedef struct lane_put {
     int src;
@@ -666,15 +669,15 @@ static void modal_site_response(vbi_sim *s, const site *st, vbi_section *dyn, vb
 }
 
 /* vs += f F0, vd += f F on lanes q..q+3 (a load's terms of the load sums). */
-static inline void add_load_sums(modal_batch *mb, int q, const modal_v4 *f, double F0, double F)
+static inline void add_load_sums(modal_batch *mb, int q, const solve_v4 *f, double F0, double F)
 {
-    modal_v4 x, y;
-    v4_get(&x, mb->vs + q);
-    v4_get(&y, mb->vd + q);
+    solve_v4 x, y;
+    solve_v4_get(&x, mb->vs + q);
+    solve_v4_get(&y, mb->vd + q);
     x += *f * F0;
     y += *f * F;
-    v4_put(mb->vs + q, &x);
-    v4_put(mb->vd + q, &y);
+    solve_v4_put(mb->vs + q, &x);
+    solve_v4_put(mb->vd + q, &y);
 }
 
 /* The lanes of a step (modal_batch), in fours: with loads, the load sums of
@@ -686,20 +689,17 @@ static inline void add_load_sums(modal_batch *mb, int q, const modal_v4 *f, doub
  * modal dots of each chunk, one pass over the modes for all of them (per
  * lane sum_j c_j b_j from 0 in increasing j, the moment and shear as
  * sum_j (c1_j b_j + c2_j d_j): dot2_k's sums). Each lane the scalar path's
- * operations in its order, so either clone gives the same bits. Not under
- * Clang (the road filter's reason: vbi_road_ma_apply). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+ * operations in its order, so either clone gives the same bits. */
+SOLVE_CLONES
 static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
 {
     const int k = s->k, NL = mb->NL, nl = 4 * NL;
-    const modal_v4 zero = {0, 0, 0, 0};
-    modal_v4 u, v, x, y;
+    const solve_v4 zero = {0, 0, 0, 0};
+    solve_v4 u, v, x, y;
     if (loaded) {
         for (int q = 0; q < nl; q += 4) {
-            v4_put(mb->vs + q, &zero);
-            v4_put(mb->vd + q, &zero);
+            solve_v4_put(mb->vs + q, &zero);
+            solve_v4_put(mb->vd + q, &zero);
         }
         for (int l = 0; l < s->n_on; l++) {
             const load_dofs *L = &s->ldofs[l];
@@ -711,22 +711,22 @@ static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
                              *r3 = mb->it + (size_t)L->dof[3] * nl;
                 const double N0 = L->N[0], N1 = L->N[1], N2 = L->N[2], N3 = L->N[3];
                 for (int q = 0; q < nl; q += 4) {
-                    modal_v4 f = zero;
-                    v4_get(&u, r0 + q);
+                    solve_v4 f = zero;
+                    solve_v4_get(&u, r0 + q);
                     f += u * N0;
-                    v4_get(&u, r1 + q);
+                    solve_v4_get(&u, r1 + q);
                     f += u * N1;
-                    v4_get(&u, r2 + q);
+                    solve_v4_get(&u, r2 + q);
                     f += u * N2;
-                    v4_get(&u, r3 + q);
+                    solve_v4_get(&u, r3 + q);
                     f += u * N3;
                     add_load_sums(mb, q, &f, F0, F);
                 }
             } else {
                 for (int q = 0; q < nl; q += 4) {
-                    modal_v4 f = zero;
+                    solve_v4 f = zero;
                     for (int i = 0; i < L->n; i++) {
-                        v4_get(&u, mb->it + (size_t)L->dof[i] * nl + q);
+                        solve_v4_get(&u, mb->it + (size_t)L->dof[i] * nl + q);
                         f += u * L->N[i];
                     }
                     add_load_sums(mb, q, &f, F0, F);
@@ -737,37 +737,37 @@ static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
         for (int gi = 0; gi < mb->ng; gi++)
             for (int l = 0; l < NL; l += 4) {
                 const double *c = mb->sc + (size_t)gi * 4 * NL + l;
-                modal_v4 gs = zero, gd = zero;
+                solve_v4 gs = zero, gd = zero;
                 for (int r = 0; r < 4; r++) {
-                    v4_get(&u, c + (size_t)r * NL);
-                    v4_get(&x, mb->vs + (size_t)r * NL + l);
+                    solve_v4_get(&u, c + (size_t)r * NL);
+                    solve_v4_get(&x, mb->vs + (size_t)r * NL + l);
                     gs += u * x;
                     if (corr) {
-                        v4_get(&y, mb->vd + (size_t)r * NL + l);
+                        solve_v4_get(&y, mb->vd + (size_t)r * NL + l);
                         gd += u * y;
                     }
                 }
-                v4_put(mb->gs + (size_t)gi * NL + l, &gs);
-                v4_put(mb->gd + (size_t)gi * NL + l, &gd);
+                solve_v4_put(mb->gs + (size_t)gi * NL + l, &gs);
+                solve_v4_put(mb->gd + (size_t)gi * NL + l, &gd);
             }
     }
     const double *qw = s->qw, *xdd = s->xdd, *qd = s->qd, *qa = s->qa;
     const int rs = mb->rs, oa = mb->wa ? 0 : 4, od = mb->wa ? 4 : 8;
     for (int ch = 0; ch < mb->nch; ch++) {
         const double *c = mb->cdot + (size_t)ch * k * rs;
-        modal_v4 pw = zero, pa = zero, pd = zero;
+        solve_v4 pw = zero, pa = zero, pd = zero;
         for (int j = 0; j < k; j++, c += rs) {
-            v4_get(&u, c);
-            v4_get(&v, c + oa);
-            v4_get(&x, c + od);
-            v4_get(&y, c + od + 4);
+            solve_v4_get(&u, c);
+            solve_v4_get(&v, c + oa);
+            solve_v4_get(&x, c + od);
+            solve_v4_get(&y, c + od + 4);
             pw += u * qw[j];
             pa += v * xdd[j];
             pd += x * qd[j] + y * qa[j];
         }
-        v4_put(mb->w + 4 * ch, &pw);
-        v4_put(mb->a + 4 * ch, &pa);
-        v4_put(mb->d + 4 * ch, &pd);
+        solve_v4_put(mb->w + 4 * ch, &pw);
+        solve_v4_put(mb->a + 4 * ch, &pa);
+        solve_v4_put(mb->d + 4 * ch, &pd);
     }
 }
 
@@ -840,7 +840,10 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
  * mode: modal_history, modal_solve (with no contact active the free solution
  * is the new state), step_update's Newmark update and
  * modal_prepare_responses with no loads, each expression as those write it,
- * so the state and responses are bitwise the composed path's. */
+ * so the state and responses are bitwise the composed path's. Four modes a
+ * pass (solve_v4: each lane the same operations), the last k mod 4 one by
+ * one. */
+SOLVE_CLONES
 static int modal_free_step(vbi_sim *s)
 {
     const int k = s->k;
@@ -853,29 +856,36 @@ static int modal_free_step(vbi_sim *s)
     const double *restrict b2xw = s->b2xw, *restrict bdiag = s->bdiag, *restrict ibw2 = s->ibw2;
     /* finiteness: y - y and acc - acc are 0 for finite values, NaN for an
      * infinity or a NaN, and any NaN makes the sum NaN */
-    solve_v2 chk = {0, 0};
+    const solve_v4 f0 = {0, 0, 0, 0}; /* Phi^T F of no load */
+    solve_v4 chk = f0;
     int j = 0;
-    for (; j + 2 <= k; j += 2) {
-        const solve_v2 d = solve_v2_load(x + j), v = solve_v2_load(xd + j), a = solve_v2_load(xdd + j);
-        solve_v2 y = a0 * d + a2 * v + a + solve_v2_load(b2xw + j) * (a1 * d + v);
-        y /= solve_v2_load(bdiag + j);
-        const solve_v2 dx = y - d;
-        const solve_v2 acc = a0 * dx - a2 * v - a;
-        const solve_v2 vel = a1 * dx - v;
-        solve_v2_store(xn + j, d);
-        solve_v2_store(x + j, y);
-        solve_v2_store(xd + j, vel);
-        solve_v2_store(xdd + j, acc);
+    for (; j + 4 <= k; j += 4) {
+        solve_v4 d, v, a, c, y;
+        solve_v4_get(&d, x + j);
+        solve_v4_get(&v, xd + j);
+        solve_v4_get(&a, xdd + j);
+        solve_v4_get(&c, b2xw + j);
+        y = a0 * d + a2 * v + a + c * (a1 * d + v);
+        solve_v4_get(&c, bdiag + j);
+        y /= c;
+        const solve_v4 dx = y - d;
+        const solve_v4 acc = a0 * dx - a2 * v - a;
+        const solve_v4 vel = a1 * dx - v;
+        solve_v4_put(xn + j, &d);
+        solve_v4_put(x + j, &y);
+        solve_v4_put(xd + j, &vel);
+        solve_v4_put(xdd + j, &acc);
         chk += (y - y) + (acc - acc);
-        const solve_v2 f = {0, 0}; /* Phi^T F of no load */
-        const solve_v2 fs = f * solve_v2_load(ibw2 + j), w = y - corr * fs;
-        solve_v2_store(phiF + j, f);
-        solve_v2_store(phiFs + j, fs);
-        solve_v2_store(qw + j, w);
-        solve_v2_store(qd + j, w + be * vel);
-        solve_v2_store(qa + j, acc + al * vel - uncorr * f);
+        solve_v4_get(&c, ibw2 + j);
+        const solve_v4 fs = f0 * c, w = y - corr * fs, wd = w + be * vel,
+                       wa = acc + al * vel - uncorr * f0;
+        solve_v4_put(phiF + j, &f0);
+        solve_v4_put(phiFs + j, &fs);
+        solve_v4_put(qw + j, &w);
+        solve_v4_put(qd + j, &wd);
+        solve_v4_put(qa + j, &wa);
     }
-    int finite = chk[0] == 0 && chk[1] == 0;
+    int finite = chk[0] == 0 && chk[1] == 0 && chk[2] == 0 && chk[3] == 0;
     for (; j < k; j++) {
         const double d = x[j], v = xd[j], a = xdd[j];
         double y = a0 * d + a2 * v + a + b2xw[j] * (a1 * d + v);
