@@ -465,6 +465,63 @@ static void test_hostile_inputs(void)
     CHECK_STR_CONTAINS(err_buf, "ru\\nn");
 }
 
+/* The frequencies `vbi modes configs/seed.json --json ARGS` lists; -1 if
+ * it fails. */
+static int modes_listed(const char *args)
+{
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "modes configs/seed.json --json %s", args);
+    if (run(cmd) != 0)
+        return -1;
+    cJSON *j = cJSON_Parse(out_buf);
+    const int n = j ? cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(j, "frequencies_hz")) : -1;
+    cJSON_Delete(j);
+    return n;
+}
+
+/* Bridges coarser than the defaults assume. One element fixed at the left
+ * and pinned at the right has one DOF, so one mode: Rayleigh damping,
+ * calibrated at two modes, cannot be had, and the message says so and what
+ * to change (it said "choose lower modes" where there are none lower). Two
+ * pinned elements have 4 DOFs: `vbi modes` without --count lists the 4 (it
+ * refused them as "--count: 10 modes asked for", a count nobody gave);
+ * an explicit --count beyond the model is refused, naming it. */
+static void test_coarse_bridges(void)
+{
+    static const char *const one_dof[] = {
+        "run configs/seed.json", "run configs/seed.json --set analysis.solver=fem",
+        "modes configs/seed.json"};
+    for (size_t i = 0; i < sizeof one_dof / sizeof *one_dof; i++) {
+        char args[400];
+        snprintf(args, sizeof args, "%s --set bridge.elements_per_span=1 --set "
+                                    "'bridge.supports=[\"fixed\", \"pinned\"]'",
+                 one_dof[i]);
+        CHECK_INT(run(args), 2);
+        CHECK_INT(lines(err_buf), 1);
+        CHECK_STR_CONTAINS(err_buf, "vbi: error: configs/seed.json: bridge.damping.modes: ");
+        CHECK_STR_CONTAINS(err_buf, "only 1 mode (1 DOF");
+        CHECK_STR_CONTAINS(err_buf, "raise bridge.elements_per_span (got 1)");
+        CHECK(strstr(err_buf, "lower modes") == NULL);
+        CHECK(out_buf[0] == '\0');
+    }
+    /* a calibration mode beyond a model with more than one: either remedy */
+    CHECK_INT(run("run configs/seed.json --set bridge.elements_per_span=2 --set "
+                  "'bridge.damping.modes=[1, 5]'"),
+              2);
+    CHECK_INT(lines(err_buf), 1);
+    CHECK_STR_CONTAINS(err_buf, "bridge.damping.modes: ");
+    CHECK_STR_CONTAINS(err_buf, "only 4 modes (4 DOFs");
+    CHECK_STR_CONTAINS(err_buf, "choose modes up to 4 or raise bridge.elements_per_span (got 2)");
+
+    CHECK_INT(modes_listed("--set bridge.elements_per_span=2"), 4);
+    CHECK_INT(modes_listed("--count 4 --set bridge.elements_per_span=2"), 4);
+    CHECK_INT(run("modes configs/seed.json --count 5 --set bridge.elements_per_span=2"), 2);
+    CHECK_INT(lines(err_buf), 1);
+    CHECK_STR_CONTAINS(err_buf, "--count: 5 modes asked for, but the bridge model has only 4 DOFs");
+    /* the default on a finer model is still the first 10 */
+    CHECK_INT(modes_listed(""), 10);
+}
+
 int main(void)
 {
     const char *tmp = getenv("TMPDIR");
@@ -482,6 +539,7 @@ int main(void)
     RUN(test_review_inputs_outputs);
     RUN(test_hostile_inputs);
     RUN(test_long_body_names);
+    RUN(test_coarse_bridges);
     char rm[300];
     snprintf(rm, sizeof rm, "rm -rf %s", scratch);
     if (system(rm) != 0)

@@ -70,7 +70,11 @@ typedef struct vbi_modes_report {
 
 /* The first `count` (>= 1) modes of the bridge of `doc`: frequencies,
  * periods, Rayleigh damping ratios and, for equal uniform pinned spans, the
- * closed form. `count_name` names the count in messages ("--count"). */
+ * closed form. A count beyond the model's DOFs is VBI_ECONFIG;
+ * count 0 asks for the default, the first VBI_MODES_DEFAULT_COUNT or every
+ * mode of a coarser model. `count_name` names the count in messages
+ * ("--count"). */
+#define VBI_MODES_DEFAULT_COUNT 10
 vbi_status vbi_modes_report_make(const vbi_doc *doc, int count, const char *count_name,
                                  vbi_modes_report *out, vbi_error *err);
 void vbi_modes_report_free(vbi_modes_report *r);

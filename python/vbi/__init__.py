@@ -139,10 +139,13 @@ def run(config=None, set=None, histories=False):
     return result
 
 
-def modes(config, count=10, set=None):
-    """The bridge's first `count` modes: the document of `vbi modes --json`."""
-    if not isinstance(count, int) or isinstance(count, bool):
-        raise InputError("count: must be a whole number (got %r)" % (count,))
+def modes(config, count=None, set=None):
+    """The bridge's first `count` modes (default: the first 10, or every mode
+    of a coarser model): the document of `vbi modes --json`."""
+    if count is None:
+        count = 0  # the library's default count
+    elif not isinstance(count, int) or isinstance(count, bool) or count < 1:
+        raise InputError("count: must be a whole number of at least 1 (got %r)" % (count,))
     return _document(_c.vbi_modes_document, _Doc(config, set).doc, count)
 
 

@@ -4,6 +4,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "common/alloc.h"
@@ -403,6 +404,23 @@ vbi_status vbi_bridge_create(const vbi_bridge_params *p, vbi_bridge **out, vbi_e
     if (n == 0) {
         vbi_bridge_destroy(b);
         return vbi_error_set(err, VBI_EINVAL, "bridge.supports: every DOF is restrained");
+    }
+    /* Rayleigh damping is calibrated at two modes, which the model must
+     * have: n DOFs give n modes (a coarse mesh of one fixed-pinned element
+     * has one, so there is no second mode to calibrate at) */
+    const int dm = p->damping_modes[0] > p->damping_modes[1] ? p->damping_modes[0]
+                                                              : p->damping_modes[1];
+    if (dm > n) {
+        vbi_bridge_destroy(b);
+        char fix[48] = "raise"; /* with one mode, no choice of modes helps */
+        if (n > 1)
+            snprintf(fix, sizeof fix, "choose modes up to %d or raise", n);
+        return vbi_error_set(err, VBI_EINVAL,
+                             "bridge.damping.modes: Rayleigh damping is calibrated at modes %d "
+                             "and %d, but the bridge model has only %d mode%s (%d DOF%s): %s "
+                             "bridge.elements_per_span (got %d)",
+                             p->damping_modes[0], p->damping_modes[1], n, n > 1 ? "s" : "", n,
+                             n > 1 ? "s" : "", fix, p->elements_per_span);
     }
 
     const size_t ldab = (size_t)b->kd + 1;

@@ -385,7 +385,7 @@ int cli_parse(int argc, char **argv, cli_opts *o, int (**run)(const cli_opts *))
         return unknown_command(cmd, 0);
     memset(o, 0, sizeof *o);
     o->command = cmd;
-    o->count = 10;
+    o->count = 0; /* modes: no --count, the library's default */
     o->realizations = 1;
     o->tol = 0.005;
     const int rc = parse_options(argc, argv, which, o);

@@ -39,13 +39,16 @@ vbi_status vbi_modes_report_make(const vbi_doc *doc, int count, const char *coun
                                  vbi_modes_report *out, vbi_error *err)
 {
     memset(out, 0, sizeof *out);
-    if (count < 1)
+    if (count < 0)
         return vbi_error_set(err, VBI_ECONFIG, "%s: must be a whole number of at least 1 (got %d)",
                              count_name, count);
     vbi_status st = vbi_doc_to_case(doc, &out->c, err);
     if (st)
         return st;
-    st = vbi_model_create(&out->c.bridge, count, 0, &out->model, err);
+    /* count 0: the default, as many as the model holds up to
+     * VBI_MODES_DEFAULT_COUNT (the model always solves that many when it
+     * has them) */
+    st = vbi_model_create(&out->c.bridge, count ? count : 1, 0, &out->model, err);
     if (st) {
         const char *why = strstr(err ? err->msg : "", "the bridge model");
         if (err && strstr(err->msg, "analysis.modes") && why) {
@@ -59,7 +62,8 @@ vbi_status vbi_modes_report_make(const vbi_doc *doc, int count, const char *coun
     }
     const vbi_bridge *b = vbi_model_bridge(out->model);
     const vbi_modes *m = vbi_model_modes(out->model);
-    const int n = count < m->count ? count : m->count;
+    const int asked = count ? count : VBI_MODES_DEFAULT_COUNT;
+    const int n = asked < m->count ? asked : m->count;
     out->frequency_hz = vbi_malloc(4 * (size_t)n, sizeof(double));
     if (!out->frequency_hz) {
         st = vbi_error_set(err, VBI_ENOMEM, "out of memory");

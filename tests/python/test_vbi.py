@@ -81,6 +81,11 @@ class SameAsCommandLine(unittest.TestCase):
     def test_modes_codes_road(self):
         self.same(vbi.modes(SEED), cli("modes", SEED))
         self.same(vbi.modes(VIADUCT, count=7), cli("modes", VIADUCT, "--count", "7"))
+        # a bridge of 4 DOFs: every mode it has by default, as the command
+        coarse = {"bridge.elements_per_span": 2}
+        self.assertEqual(len(vbi.modes(SEED, set=coarse)["frequencies_hz"]), 4)
+        self.same(vbi.modes(SEED, set=coarse),
+                  cli("modes", SEED, "--set", "bridge.elements_per_span=2"))
         self.same(vbi.codes(SEED), cli("codes", SEED))
         self.same(vbi.codes(SEED, realizations=4), cli("codes", SEED, "--realizations", "4"))
         self.same(vbi.road(SEED), cli("road", SEED))
