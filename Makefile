@@ -81,6 +81,10 @@ CLI := $(BUILD)/vbi
 # vbi without its main() (src/cli/main.c again, with VBI_CLI_NO_MAIN), the MPI
 # scheduler and libvbi.a; libvbi itself never sees MPI.
 MPICC      ?= mpicc
+# mpicc wraps the compiler of CC too (Open MPI's OMPI_CC, MPICH's MPICH_CC),
+# so that vbi-mpi links the library's OpenMP code with its own runtime
+# (`make CC=clang` built it with gcc's, which lacks libomp's __kmpc_*)
+MPI_ENV    := OMPI_CC="$(CC)" MPICH_CC="$(CC)"
 HAVE_MPICC := $(shell command -v $(MPICC) 2>/dev/null)
 MPI_SRC    := $(sort $(wildcard src/mpi/*.c))
 MPI_OBJ    := $(MPI_SRC:%.c=$(BUILD)/obj/%.o)
@@ -192,14 +196,14 @@ $(CLI): $(CLI_OBJ) $(LIB)
 # (a rule of its own, not a target-specific CC, which $(FLAGS) would inherit)
 $(BUILD)/obj/src/mpi/%.o: src/mpi/%.c $(FLAGS) Makefile
 	@mkdir -p $(dir $@)
-	$(MPICC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
+	$(MPI_ENV) $(MPICC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
 
 $(BUILD)/obj/cli-nomain/main.o: src/cli/main.c $(FLAGS) Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -DVBI_CLI_NO_MAIN -MMD -MP -c $< -o $@
 
 $(MPI_CLI): $(MPI_OBJ) $(MPI_CLI_OBJ) $(LIB)
-	$(MPICC) $(CFLAGS_ALL) -o $@ $(MPI_OBJ) $(MPI_CLI_OBJ) $(LIB) $(LDLIBS_ALL)
+	$(MPI_ENV) $(MPICC) $(CFLAGS_ALL) -o $@ $(MPI_OBJ) $(MPI_CLI_OBJ) $(LIB) $(LDLIBS_ALL)
 
 mpi-skipped:
 	@echo "vbi: mpicc not found: build/vbi-mpi skipped (scripts/setup-debian installs Open MPI)"
@@ -222,9 +226,11 @@ $(BUILD)/validation/%: validation/%.c $(LIB) $(FLAGS)
 
 # Tests run from the repository root; tests that exercise the command find it
 # through VBI_CLI, the examples (built here, run by test_examples) through
-# VBI_BUILD.
+# VBI_BUILD, the compiler that links against the installed library (a clang
+# build's OpenMP code needs clang's runtime) through VBI_CC.
 test: all $(TEST_BIN) $(EXAMPLE_BIN)
 	VBI_CLI=$(CLI) VBI_BUILD=$(BUILD) VBI_EXTRA_LDFLAGS="$(EXTRA_LDFLAGS)" VBI_PYTHON=$(PYTHON) \
+	  VBI_CC="$(CC)" \
 	  VBI_MPI="$(if $(HAVE_MPICC),$(MPI_CLI))" sh tests/run.sh $(TEST_BIN) tests/test_python.sh
 
 validate: all $(VAL_BIN)

@@ -139,7 +139,7 @@ static void test_install_and_link(void)
     /* shared: -lvbi finds libvbi.so; the program needs libvbi.so.0 */
     snprintf(line, sizeof line,
              "export PKG_CONFIG_PATH=%s/lib/pkgconfig && cd %s && "
-             "cc -std=c11 $VBI_EXTRA_LDFLAGS -o prog_shared prog.c $(pkg-config --cflags --libs vbi) "
+             "${VBI_CC:-cc} -std=c11 $VBI_EXTRA_LDFLAGS -o prog_shared prog.c $(pkg-config --cflags --libs vbi) "
              "-Wl,-rpath,%s/lib && readelf -d prog_shared && ./prog_shared",
              prefix, tmpdir, prefix);
     CHECK_INT(sh(line), 0);
@@ -155,7 +155,7 @@ static void test_install_and_link(void)
     /* static: libvbi.a with the dependencies --static lists */
     snprintf(line, sizeof line,
              "export PKG_CONFIG_PATH=%s/lib/pkgconfig && cd %s && "
-             "cc -std=c11 $VBI_EXTRA_LDFLAGS -o prog_static prog.c $(pkg-config --cflags vbi) "
+             "${VBI_CC:-cc} -std=c11 $VBI_EXTRA_LDFLAGS -o prog_static prog.c $(pkg-config --cflags vbi) "
              "$(pkg-config --static --libs vbi | sed 's/-lvbi /-Wl,-Bstatic -lvbi -Wl,-Bdynamic /') "
              "&& readelf -d prog_static && ./prog_static",
              prefix, tmpdir);

@@ -202,7 +202,13 @@ struct vbi_sim {
  * loops over independent quantities (modes, vehicle DOFs, sites) two at a
  * time: each lane does the scalar expression's operations in its order, so
  * every value is bitwise the scalar loop's (no reassociation, and -std=c11
- * contracts nothing into FMAs). */
+ * contracts nothing into FMAs). The loops use the type's operators and
+ * lane subscripts directly, which a struct of two doubles cannot offer in
+ * C; the build needs GCC or Clang (README "The two commands"), and another
+ * compiler stops here rather than at the first vector expression. */
+#if !defined(__GNUC__)
+#error "vbi needs GCC or Clang: solve_v2 is a GCC vector extension (README)"
+#endif
 typedef double solve_v2 __attribute__((vector_size(16)));
 
 static inline solve_v2 solve_v2_load(const double *p)
