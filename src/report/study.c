@@ -120,16 +120,13 @@ static vbi_status threads_ok(int threads, vbi_error *err)
     return VBI_OK;
 }
 
-/* What vbi_study_document and vbi_sobol_document differ in: the run and the
- * writer of its document, over their own parameters and result. */
-typedef struct study_kind {
-    vbi_status (*run)(const vbi_case_source *src, void *ctx, const vbi_study_run_opts *opts,
-                      vbi_error *err);
-    void (*write)(vbi_jw *w, const vbi_doc *doc, void *ctx);
-} study_kind;
-
-/* Check the rest of the configuration, run and write the document. */
-static vbi_status kind_document(const vbi_doc *doc, int threads, const study_kind *k,
+/* Check the rest of the configuration, run and write the document: `run`
+ * and `write_doc` are what vbi_study_document and vbi_sobol_document
+ * differ in, over their own parameters and result (ctx). */
+static vbi_status kind_document(const vbi_doc *doc, int threads,
+                                vbi_status (*run)(const vbi_case_source *, void *,
+                                                  const vbi_study_run_opts *, vbi_error *),
+                                void (*write_doc)(vbi_jw *, const vbi_doc *, void *),
                                 void *ctx, char **json, vbi_error *err)
 {
     vbi_case base;
@@ -139,7 +136,7 @@ static vbi_status kind_document(const vbi_doc *doc, int threads, const study_kin
     if (st)
         return st;
     const vbi_study_run_opts opts = {threads, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-    st = k->run(&src, ctx, &opts, err);
+    st = run(&src, ctx, &opts, err);
     if (st) {
         vbi_doc_qualify_error(doc, err);
     } else {
@@ -147,7 +144,7 @@ static vbi_status kind_document(const vbi_doc *doc, int threads, const study_kin
         vbi_jw w;
         st = report_begin(&b, &w, err);
         if (st == VBI_OK) {
-            k->write(&w, doc, ctx);
+            write_doc(&w, doc, ctx);
             st = report_end(&b, &w, json, err);
         }
     }
@@ -183,8 +180,7 @@ vbi_status vbi_study_document(const vbi_doc *doc, int threads, char **json, vbi_
     memset(&c.sr, 0, sizeof c.sr);
     if ((st = vbi_doc_study(doc, &c.sp, err)))
         return st;
-    static const study_kind kind = {study_kind_run, study_kind_write};
-    st = kind_document(doc, threads, &kind, &c, json, err);
+    st = kind_document(doc, threads, study_kind_run, study_kind_write, &c, json, err);
     vbi_study_result_free(&c.sr);
     vbi_study_params_free(&c.sp);
     return st;
@@ -218,8 +214,7 @@ vbi_status vbi_sobol_document(const vbi_doc *doc, int threads, char **json, vbi_
     memset(&c.so, 0, sizeof c.so);
     if ((st = vbi_doc_sobol(doc, &c.sp, err)))
         return st;
-    static const study_kind kind = {sobol_kind_run, sobol_kind_write};
-    st = kind_document(doc, threads, &kind, &c, json, err);
+    st = kind_document(doc, threads, sobol_kind_run, sobol_kind_write, &c, json, err);
     vbi_sobol_result_free(&c.so);
     return st;
 }
