@@ -329,7 +329,8 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
     vbi_error err_model, err_road;
     vbi_error_clear(&err_model);
     vbi_error_clear(&err_road);
-    const int set_up_threads = opts->threads == 1 ? 1 : 2;
+    const int set_up_threads =
+        (opts->threads > 0 ? opts->threads : omp_get_max_threads()) > 1 ? 2 : 1;
 #pragma omp parallel sections num_threads(set_up_threads)
     {
 #pragma omp section
