@@ -416,6 +416,14 @@ static void test_hostile_inputs(void)
     CHECK_INT(lines(err_buf), 1);
     CHECK_STR_CONTAINS(err_buf, "--set: analysis.solver: ");
     CHECK_STR_CONTAINS(err_buf, "NUL");
+    /* ...nor in a file: a vehicle named "seed\u0000 lorry" is not "seed" */
+    static const char nul_name[] = "{ \"vehicle\": { \"name\": \"seed\\u0000 lorry\" } }";
+    snprintf(args, sizeof args, "run %s",
+             scratch_file("nul_name.json", nul_name, sizeof nul_name - 1));
+    CHECK_INT(run(args), 2);
+    CHECK_INT(lines(err_buf), 1);
+    CHECK_STR_CONTAINS(err_buf, "nul_name.json:1:29: vehicle.name: a string holds the NUL");
+    CHECK(out_buf[0] == '\0');
 
     /* errors of the built-in case after --set name --set, not the case */
     CHECK_INT(run("run --set vehicle.bodies.0.x=-100"), 2);

@@ -153,16 +153,26 @@ static void decimal_numbers(void)
 
 static void nul_in_strings(void)
 {
-    static const char *const texts[] = {
-        "{ \"analysis\": { \"solver\": \"fem\\u0000junk\" } }",
-        "{ \"road\": { \"class\": \"\\u0000\" } }",
-        "{ \"a\\u0000b\": 1 }",
+    /* each refused with the place and the key path of the string (that
+     * of the object holding it for a key): a vehicle's name that read as
+     * "seed" would be a different name, silently */
+    static const char *const texts[][2] = {
+        {"{ \"analysis\": { \"solver\": \"fem\\u0000junk\" } }",
+         "case.json:1:31: analysis.solver: a string holds"},
+        {"{ \"road\": { \"class\": \"\\u0000\" } }", "case.json:1:23: road.class: a string"},
+        {"{ \"a\\u0000b\": 1 }", "case.json:1:5: a key holds"},
+        {"{ \"vehicles\": [ { \"axles\": [ 1, [2, \"x\"] ], \"q\": {} },\n"
+         "  { \"start\": 3, \"name\": \"seed\\u0000 lorry\" } ] }",
+         "case.json:2:30: vehicles.1.name: a string holds"},
+        {"{ \"bridge\": { \"supports\": [ \"pinned\", { \"ty\\u0000pe\": 1 } ] } }",
+         "case.json:1:44: bridge.supports.1: a key holds"},
+        {"[ \"a,b\\\"]\", { \"c\\\"\": [ \"\\u0000\" ] } ]", "case.json:1:25: 1.c\\\".0: a string"},
     };
     for (size_t i = 0; i < sizeof texts / sizeof *texts; i++) {
         vbi_doc *d = NULL;
         vbi_error e;
-        CHECK_INT(vbi_doc_parse(texts[i], "case.json", ".", &d, &e), VBI_ECONFIG);
-        CHECK_STR_CONTAINS(e.msg, "case.json:1:");
+        CHECK_INT(vbi_doc_parse(texts[i][0], "case.json", ".", &d, &e), VBI_ECONFIG);
+        CHECK_STR_CONTAINS(e.msg, texts[i][1]);
         CHECK_STR_CONTAINS(e.msg, "NUL character");
         CHECK(d == NULL);
     }

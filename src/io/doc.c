@@ -371,6 +371,69 @@ static const char *json_nul_escape(const char *text)
     return NULL;
 }
 
+/* Where the string holding `at` sits in `text` (JSON cJSON accepted): its
+ * key path into path ("vehicles.1.name"; that of the object holding it when
+ * the string is a key, *is_key 1), "" at the top level or when the nesting
+ * is deeper than NUL_PATH_DEPTH. Keys are shown as written, escapes and
+ * all (up to 40 characters each). */
+enum { NUL_PATH_DEPTH = 32 };
+
+static void json_path_at(const char *text, const char *at, char *path, size_t size, int *is_key)
+{
+    struct {
+        int is_array;
+        long index;
+        const char *key;
+        int key_len;
+    } fr[NUL_PATH_DEPTH];
+    int depth = 0, want_key = 0;
+    *path = '\0';
+    *is_key = 0;
+    for (const char *p = text; *p; p++) {
+        if (*p == '{' || *p == '[') {
+            if (depth == NUL_PATH_DEPTH)
+                return;
+            fr[depth].is_array = *p == '[';
+            fr[depth].index = 0;
+            fr[depth].key = NULL;
+            fr[depth].key_len = 0;
+            depth++;
+            want_key = *p == '{';
+        } else if (*p == '}' || *p == ']') {
+            depth -= depth > 0;
+        } else if (*p == ',' && depth > 0) {
+            fr[depth - 1].index++;
+            want_key = !fr[depth - 1].is_array;
+        } else if (*p == '"') {
+            const char *e = p + 1;
+            while (*e && *e != '"')
+                e += *e == '\\' && e[1] ? 2 : 1;
+            if (at > p && at < e) {
+                *is_key = want_key;
+                break;
+            }
+            if (want_key && depth > 0) {
+                const long n = e - (p + 1);
+                fr[depth - 1].key = p + 1;
+                fr[depth - 1].key_len = n < 40 ? (int)n : 40;
+                want_key = 0;
+            }
+            if (!*e)
+                return;
+            p = e;
+        }
+    }
+    size_t len = 0;
+    for (int i = 0; i < depth - *is_key && len < size; i++) {
+        const char *dot = i ? "." : "";
+        const int w = fr[i].is_array
+                          ? snprintf(path + len, size - len, "%s%ld", dot, fr[i].index)
+                          : snprintf(path + len, size - len, "%s%.*s", dot, fr[i].key_len,
+                                     fr[i].key ? fr[i].key : "");
+        len += w > 0 ? (size_t)w : 0;
+    }
+}
+
 /* 1-based line and column of `at` in text. */
 static void line_col(const char *text, const char *at, int *line, int *col)
 {
@@ -414,13 +477,15 @@ static vbi_status parse_json(const char *text, const char *shown, cJSON **out, v
     }
     const char *nul = json_nul_escape(text);
     if (nul) {
-        int line, col;
+        int line, col, is_key;
+        char path[256];
         line_col(text, nul, &line, &col);
+        json_path_at(text, nul, path, sizeof path, &is_key);
         cJSON_Delete(j);
         return vbi_error_set(err, VBI_ECONFIG,
-                             "%s:%d:%d: a string holds the NUL character (\\u0000), which no "
+                             "%s:%d:%d: %s%sa %s holds the NUL character (\\u0000), which no "
                              "key or value may contain",
-                             shown, line, col);
+                             shown, line, col, path, *path ? ": " : "", is_key ? "key" : "string");
     }
     *out = j;
     return VBI_OK;
