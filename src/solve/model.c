@@ -39,15 +39,9 @@ vbi_status vbi_model_create(const vbi_bridge_params *p, int min_modes, double f_
         need = p->damping_modes[0];
     if (need < p->damping_modes[1])
         need = p->damping_modes[1];
+    /* vbi_bridge_create has refused damping modes beyond the model, so only
+     * the caller's count can exceed it */
     if (need > n) {
-        const int which = p->damping_modes[0] > n ? 0 : 1;
-        if (p->damping_modes[which] > n) {
-            st = vbi_error_set(err, VBI_EINVAL,
-                               "bridge.damping.modes: mode %d does not exist: the model has %d "
-                               "DOFs (refine the mesh or choose lower modes)",
-                               p->damping_modes[which], n);
-            goto fail;
-        }
         st = vbi_error_set(err, VBI_EINVAL,
                            "analysis.modes: %d modes asked for, but the bridge model has only %d "
                            "DOFs",
