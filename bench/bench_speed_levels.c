@@ -18,8 +18,17 @@
  * and each generic loop's correlation with the run and its median at either
  * level. With VBI_BENCH_RUNS=1 every round's line too.
  *
- *   bench_speed_levels [ROUNDS]      (from the repository root) */
+ * "together" instead: ROUNDS rounds (default 150) of the probe on each vCPU
+ * alone (cpu 0, then cpu 1), then on both at once (two threads pinned to
+ * cpu 0 and 1, the same two passes each, started together), then alone
+ * again: how much slower the same work is on both vCPUs at once than on
+ * each alone, which the probes of the other programs, one vCPU at a time,
+ * cannot see.
+ *
+ *   bench_speed_levels [ROUNDS]              (from the repository root)
+ *   bench_speed_levels together [ROUNDS] */
 #define _GNU_SOURCE
+#include <omp.h>
 #include <stdint.h>
 
 #include "bench.h"
@@ -158,9 +167,66 @@ static void histograms(const double *a, const double *b, int n)
     }
 }
 
+/* The "together" study (see the top). */
+static int together(int rounds)
+{
+    double *q = malloc(sizeof(double) * (size_t)rounds);
+    if (!q)
+        return 1;
+    printf("the probe on both vCPUs at once against each alone: %d rounds, load %.2f\n", rounds,
+           bench_load());
+    int n = 0;
+    for (int r = 0; r < rounds; r++) {
+        const double a0 = bench_probe(0), a1 = bench_probe(1);
+        double t[2] = {NAN, NAN};
+#pragma omp parallel num_threads(2)
+        {
+            const int me = omp_get_thread_num();
+            double best = INFINITY, sum = 0;
+            if (bench_pin(me) == 0)
+                for (int k = 0; k < 2; k++) {
+#pragma omp barrier
+                    const double t0 = bench_thread_cpu();
+                    sum += bench_kernel();
+                    best = fmin(best, bench_thread_cpu() - t0);
+                }
+            else
+                for (int k = 0; k < 2; k++) {
+#pragma omp barrier
+                }
+            t[me] = best;
+            bench_k_sink = sum;
+        }
+        const double b0 = bench_probe(0), b1 = bench_probe(1);
+        const double alone = 0.25 * (a0 + a1 + b0 + b1), both = 0.5 * (t[0] + t[1]);
+        if (isfinite(alone) && isfinite(both))
+            q[n++] = both / alone;
+        if (getenv("VBI_BENCH_RUNS") && atoi(getenv("VBI_BENCH_RUNS")) > 0)
+            printf("  round %3d alone %.3f %.3f  together %.3f %.3f  alone %.3f %.3f ms\n", r,
+                   1e3 * a0, 1e3 * a1, 1e3 * t[0], 1e3 * t[1], 1e3 * b0, 1e3 * b1);
+        const struct timespec pause = {0, 20000000};
+        nanosleep(&pause, NULL);
+    }
+    if (n) {
+        qsort(q, (size_t)n, sizeof *q, bench_cmp);
+        int within = 0;
+        for (int i = 0; i < n; i++)
+            within += q[i] <= 1.15;
+        printf("  together / alone (mean of the two threads' against the mean of the four alone "
+               "probes), %d rounds:\n"
+               "    least %.2f, quartiles %.2f %.2f %.2f, largest %.2f; within 1.15 in %d "
+               "(%.0f %%)\n",
+               n, q[0], q[n / 4], q[n / 2], q[3 * n / 4], q[n - 1], within, 100.0 * within / n);
+    }
+    free(q);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     vbi_blas_single_thread();
+    if (argc > 1 && !strcmp(argv[1], "together"))
+        return together(argc > 2 && atoi(argv[2]) > 0 ? atoi(argv[2]) : 150);
     const int rounds = argc > 1 && atoi(argv[1]) > 0 ? atoi(argv[1]) : 300;
     const int verbose = getenv("VBI_BENCH_RUNS") && atoi(getenv("VBI_BENCH_RUNS")) > 0;
     const int n = 2 * rounds; /* one sample per vCPU per round */
