@@ -24,10 +24,16 @@
  * filler block is taken from the old top up to the boundary (never touched
  * beyond its header, so it costs address space only), the aligned 2 MiB is
  * advised and written once: every later allocation starts in the huge page.
- * When anything is not as expected (not glibc's brk heap: sanitizers,
- * valgrind; a free block elsewhere served the request; madvise refused; the
- * kernel has no huge page to give) it stops there and the heap works as
- * before, on small pages. Results do not depend on it: every array keeps at
+ * When the heap is not as expected (not glibc's brk heap: sanitizers,
+ * valgrind; a free block elsewhere served the request) or madvise refuses,
+ * it stops there and the heap works as before, on small pages. Whether the
+ * kernel then gives a huge page is not checked: madvise succeeds with THP
+ * disabled too, and without a huge page to give (or with THP off) the
+ * write faults in small pages as before, so nothing is lost but the
+ * saving. With defrag in "madvise" mode (Debian's default) the kernel may
+ * compact memory for that first write: one such fault took 3.7 ms here
+ * once, after a long idle, against 0.25-0.42 ms usually
+ * (bench/results/issue17_setup.txt). Results do not depend on it: every array keeps at
  * least malloc's 16-byte alignment, and no computation of vbi, OpenBLAS or
  * FFTW (FFTW_NO_SIMD) here depends on more (tests/test_heap_page.c runs the
  * seed case on both heaps and compares every history bit for bit).

@@ -506,7 +506,7 @@ static int update_active_set(vbi_sim *s, int one_at_a_time)
 
 vbi_status solve_contacts_settle(vbi_sim *s, int na, double t, vbi_error *err)
 {
-    const int vehicles_on = s->step <= s->n_exit;
+    const int vehicles_on = solve_vehicles_on(s);
     s->trial_valid = 0;
     for (int iter = 0;;) {
         if (solve_active(s, na, s->x) != VBI_OK)

@@ -136,8 +136,8 @@ static void observe(vbi_sim *s, vbi_recorder *rec, views *vw)
         solve_site_responses(s, vw->n, vw->ids, vw->dyn, vw->dyn + vw->n, vw->acc);
     vbi_step_view *v = &vw->v;
     v->step = s->step;
-    v->t = (double)s->step * s->dt; /* vbi_sim_time */
-    v->vehicles_on = s->step <= s->n_exit;
+    v->t = solve_time(s);
+    v->vehicles_on = solve_vehicles_on(s);
     v->bridge_energy = vw->energy ? s->ops->energy(s) : 0;
     v->responses_zero = !s->bridge_live;
     vbi_recorder_observe(rec, v);

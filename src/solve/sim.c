@@ -578,8 +578,8 @@ static vbi_status step_free_vibration(vbi_sim *s, double t, vbi_error *err)
 static vbi_status step_once(vbi_sim *s, vbi_error *err)
 {
     s->step++;
-    const double t = (double)s->step * s->dt;
-    const int vehicles_on = s->step <= s->n_exit;
+    const double t = solve_time(s);
+    const int vehicles_on = solve_vehicles_on(s);
     if (!vehicles_on && s->bridge_live && s->fast)
         return step_free_vibration(s, t, err);
     /* xn = x already (initial_state, then step_update; the free steps above
@@ -737,9 +737,9 @@ double vbi_sim_bridge_energy(vbi_sim *s) { return s->ops->energy(s); }
 long vbi_sim_step_index(const vbi_sim *s) { return s->step; }
 long vbi_sim_total_steps(const vbi_sim *s) { return s->n_steps; }
 long vbi_sim_exit_step(const vbi_sim *s) { return s->n_exit; }
-double vbi_sim_time(const vbi_sim *s) { return (double)s->step * s->dt; }
+double vbi_sim_time(const vbi_sim *s) { return solve_time(s); }
 double vbi_sim_dt(const vbi_sim *s) { return s->dt; }
-int vbi_sim_vehicles_on(const vbi_sim *s) { return s->step <= s->n_exit; }
+int vbi_sim_vehicles_on(const vbi_sim *s) { return solve_vehicles_on(s); }
 int vbi_sim_done(const vbi_sim *s) { return s->step >= s->n_steps; }
 int vbi_sim_bridge_coordinates(const vbi_sim *s) { return s->nb; }
 int vbi_sim_modes_used(const vbi_sim *s) { return s->modal ? s->k : 0; }

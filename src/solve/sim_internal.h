@@ -246,6 +246,12 @@ static inline void solve_v4_put(double *p, const solve_v4 *v) { memcpy(p, v, siz
  * exactly zero and stay so, and the step need only move the vehicles. */
 static inline int solve_first_live(const vbi_sim *s) { return s->bridge_live ? 0 : s->nb; }
 
+/* The time of the current step and whether the vehicles are still on the
+ * stepper's road (vbi_sim_time and vbi_sim_vehicles_on, inline for the
+ * step's own callers) */
+static inline double solve_time(const vbi_sim *s) { return (double)s->step * s->dt; }
+static inline int solve_vehicles_on(const vbi_sim *s) { return s->step <= s->n_exit; }
+
 /* The responses of sites ids[0..n) of the current step, as
  * vbi_sim_site_response of each (sim.c): run.c's observation of a step. */
 void solve_site_responses(vbi_sim *s, int n, const int *ids, vbi_section *dyn, vbi_section *sta,
