@@ -111,10 +111,11 @@ static inline void bench_case(vbi_doc *d, vbi_case *c)
  * slow one, in the same process on the same vCPU. A latency-bound
  * arithmetic loop does not see the levels (an integer multiply-add chain:
  * 1.31 against 1.49 ns per link, correlation 0.0-0.4 with the run's time
- * over the sittings), code bound by the throughput of loads, stores and
- * arithmetic does (libm's sin and exp 16 against 25 ns), as vbi's own step
- * is. So the probe is a workload of that kind, timed on the vCPU just
- * before and after what it calibrates.
+ * over the sittings), libm does (sin and exp 16 against 25 ns, correlation
+ * 0.58), a plain pass over memory does not (correlation 0.03), and vbi's
+ * own step does most. So the probe is a small copy of the kind of work
+ * vbi's step does, timed on the vCPU just before and after what it
+ * calibrates.
  *
  * The probe's workload is frozen: bench_kernel, a small modal-style
  * time-stepping loop of its own with no call into vbi, executes the same
@@ -139,9 +140,15 @@ static inline void bench_case(vbi_doc *d, vbi_case *c)
  *
  * Validated against what it stands for (bench_speed_levels, 600 samples,
  * each vCPU in turn, the probe just before one vbi run): correlation of
- * the logarithms 0.84, both put 98 % of the samples at the same level by
- * their own bounds, and vbi's run took a median 1.70 times as long at the
- * probe's slow level as at its fast one (speed_levels.txt, section 5).
+ * the logarithms 0.84, and vbi's run took a median 1.70 times as long at
+ * the probe's slow level as at its fast one (speed_levels.txt, section 5).
+ * The two put 588 of 600 samples at the same level, but 555 of the 600
+ * were slow, so that agreement says little on its own: what the gates use
+ * is a fast probe, and of the 45 samples fast by the probe 35 (78 %) were
+ * fast by the run too; the rest were a level switching in the few ms
+ * between the two, or the run in the tail between its humps. A gate that
+ * needs the probes before and after a run both fast is the stricter for
+ * it.
  * Changing any of the kernel changes every recorded probe figure: don't,
  * or validate it again and re-record speed_levels.txt. */
 #ifdef _GNU_SOURCE
@@ -335,8 +342,10 @@ static inline int bench_pin(int cpu)
 #define BENCH_LEVEL_APART 1.3
 #define BENCH_LEVEL_DIP 0.7
 #define BENCH_LEVEL_MIN_PROBES 10
-/* the least probe of sittings that reached the fast level (0.86-0.96 ms
- * on 2026-12-17; the fast hump spans 1.0-1.2 times it) */
+/* about the least probe of sittings that reached the fast level (0.955,
+ * 0.994 and 1.006 ms recorded on 2026-12-17, speed_levels.txt section 5
+ * and scan121_threads.txt; the fast hump spans 1.0-1.2 times it); printed
+ * for orientation only, no gate uses it */
 #define BENCH_PROBE_FAST_MS 0.9
 
 static inline double bench_level_bound(const double *p, int n)
