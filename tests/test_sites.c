@@ -164,9 +164,8 @@ static void batch_branches(void)
 
 /* Adding sites costs the stepper O(1) allocations each, amortised: the
  * batch's storage grows geometrically, not once per site (it was freed and
- * made again for every site added, 18 allocations each time). Each site
- * itself needs its two row arrays; the batch and the site table grow
- * log2(64) times. */
+ * made again for every site added). Each site itself needs its two row
+ * arrays; the batch and the site table grow about log2(64) times. */
 static void adding_sites_allocates_little(void)
 {
     vbi_case c;
@@ -185,12 +184,30 @@ static void adding_sites_allocates_little(void)
         }
         const long made = vbi_alloc_fail_after(-1);
         CHECK(ok);
-        /* 2 per site, the batch's 17 per growth and the table's 1, about 7
-         * growths for 64 sites: 2 N + 18 x 7 = 254; once per site it was
-         * 19 N = 1216 */
-        if (made > 2 * N + 18 * 8)
-            fprintf(stderr, "adding %d sites: %ld allocations\n", N, made);
-        CHECK(made <= 2 * N + 18 * 8);
+        /* The figures of the code (src/solve/bridge_modal.c, sim.c): each
+         * site makes its two rows (modal_site_setup: mrow, flex); the batch
+         * is made at capacity 4 and again at each doubling until it holds
+         * N sites (4 -> 64: 5 makes), 21 allocations each (batch_alloc:
+         * the struct and its 20 arrays); the site table is made at 8 and
+         * grows by doubling (add_site: 8 -> 64, 4 allocations). For N = 64:
+         * 2 N + 21 x 5 + 4 = 237, what an instrumented count gives. Made
+         * again for every site, the batch alone is 21 N = 1344 (the old
+         * per-site remake counted 1284). */
+        enum { PER_SITE = 2, PER_BATCH = 21 };
+        long bound = (long)PER_SITE * N;
+        for (int cap = 4;; cap *= 2) { /* batch makes */
+            bound += PER_BATCH;
+            if (cap >= N)
+                break;
+        }
+        for (int cap = 8;; cap *= 2) { /* table makes */
+            bound += 1;
+            if (cap >= N)
+                break;
+        }
+        if (made > bound)
+            fprintf(stderr, "adding %d sites: %ld allocations, bound %ld\n", N, made, bound);
+        CHECK(made <= bound);
         /* and the sites still work: a step with all 64 through the batch */
         int ids[N];
         for (int i = 0; i < N; i++)
