@@ -493,7 +493,8 @@ static int modes_listed(const char *args)
  * to change (it said "choose lower modes" where there are none lower). Two
  * pinned elements have 4 DOFs: `vbi modes` without --count lists the 4 (it
  * refused them as "--count: 10 modes asked for", a count nobody gave);
- * an explicit --count beyond the model is refused, naming it. */
+ * an explicit --count beyond the model is refused, naming it. Undamped, the
+ * one-DOF bridge runs. */
 static void test_coarse_bridges(void)
 {
     static const char *const one_dof[] = {
@@ -528,6 +529,33 @@ static void test_coarse_bridges(void)
     CHECK_STR_CONTAINS(err_buf, "--count: 5 modes asked for, but the bridge model has only 4 DOFs");
     /* the default on a finer model is still the first 10 */
     CHECK_INT(modes_listed(""), 10);
+
+    /* Undamped (ratio 0), the one-DOF bridge needs no calibration modes
+     * and runs on both solvers (it was refused as above). Its one mode is
+     * the rotation at the pinned end: stiffness 4 EI/L and consistent mass
+     * 4 m L^3/420 of the Hermite cubic element (the mass as in
+     * src/beam/beam.c, Przemieniecki 1968 eq. 11.32), so
+     * omega^2 = 420 EI/(m L^4), with seed.json's EI = 5.3e10 N m^2,
+     * m = 3600 kg/m, L = 50 m. */
+    static const char undamped[] = "--set bridge.elements_per_span=1 --set "
+                                   "'bridge.supports=[\"fixed\", \"pinned\"]' --set "
+                                   "bridge.damping.ratio=0";
+    char args[400];
+    snprintf(args, sizeof args, "run configs/seed.json --set analysis.modes=1 %s", undamped);
+    CHECK_INT(run(args), 0);
+    snprintf(args, sizeof args, "run configs/seed.json --set analysis.solver=fem %s", undamped);
+    CHECK_INT(run(args), 0);
+    snprintf(args, sizeof args, "modes configs/seed.json --json %s", undamped);
+    CHECK_INT(run(args), 0);
+    cJSON *j = cJSON_Parse(out_buf);
+    const cJSON *f = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "frequencies_hz"), 0);
+    const cJSON *ray = cJSON_GetObjectItemCaseSensitive(j, "rayleigh");
+    const double f_cf = sqrt(420 * 5.3e10 / (3600 * pow(50, 4))) / (2 * acos(-1.0));
+    /* a 1x1 eigenproblem: the solver's rounding only, a few ulps */
+    CHECK(cJSON_IsNumber(f) && fabs(f->valuedouble - f_cf) <= 1e-12 * f_cf);
+    CHECK(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(ray, "alpha")) == 0);
+    CHECK(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(ray, "beta")) == 0);
+    cJSON_Delete(j);
 }
 
 int main(void)

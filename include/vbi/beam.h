@@ -230,6 +230,9 @@ void vbi_bridge_gather(const vbi_bridge *b, int element, const double *u, double
  * Structures", 4th ed., eq. 11.4.9). Sets b->rayleigh_alpha/beta. */
 vbi_status vbi_bridge_set_damping(vbi_bridge *b, double omega_i, double omega_j, double xi_i,
                                   double xi_j, vbi_error *err);
+/* Whether p asks for damping (a ratio not 0): only then are its
+ * calibration modes used, and must the model have them. */
+int vbi_bridge_params_damped(const vbi_bridge_params *p);
 /* Damping ratio of a mode of angular frequency omega under b's constants. */
 double vbi_bridge_damping_ratio(const vbi_bridge *b, double omega);
 

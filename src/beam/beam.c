@@ -407,10 +407,11 @@ vbi_status vbi_bridge_create(const vbi_bridge_params *p, vbi_bridge **out, vbi_e
     }
     /* Rayleigh damping is calibrated at two modes, which the model must
      * have: n DOFs give n modes (a coarse mesh of one fixed-pinned element
-     * has one, so there is no second mode to calibrate at) */
+     * has one, so there is no second mode to calibrate at); an undamped
+     * model (both ratios 0) has alpha = beta = 0 and needs none */
     const int dm = p->damping_modes[0] > p->damping_modes[1] ? p->damping_modes[0]
                                                               : p->damping_modes[1];
-    if (dm > n) {
+    if (vbi_bridge_params_damped(p) && dm > n) {
         vbi_bridge_destroy(b);
         char fix[48] = "raise"; /* with one mode, no choice of modes helps */
         if (n > 1)
@@ -769,6 +770,11 @@ vbi_status vbi_bridge_set_damping(vbi_bridge *b, double omega_i, double omega_j,
     b->rayleigh_alpha = alpha;
     b->rayleigh_beta = beta;
     return VBI_OK;
+}
+
+int vbi_bridge_params_damped(const vbi_bridge_params *p)
+{
+    return p->damping_ratio[0] != 0 || p->damping_ratio[1] != 0;
 }
 
 double vbi_bridge_damping_ratio(const vbi_bridge *b, double omega)

@@ -35,9 +35,12 @@ vbi_status vbi_model_create(const vbi_bridge_params *p, int min_modes, double f_
      * for as many as the model has */
     const int floor_modes = VBI_REPORTED_MODES < n ? VBI_REPORTED_MODES : n;
     int need = min_modes > floor_modes ? min_modes : floor_modes;
-    if (need < p->damping_modes[0])
+    /* the calibration modes of Rayleigh damping; an undamped model has
+     * none (alpha = beta = 0, as vbi_bridge_create leaves them) */
+    const int damped = vbi_bridge_params_damped(p);
+    if (damped && need < p->damping_modes[0])
         need = p->damping_modes[0];
-    if (need < p->damping_modes[1])
+    if (damped && need < p->damping_modes[1])
         need = p->damping_modes[1];
     /* vbi_bridge_create has refused damping modes beyond the model, so only
      * the caller's count can exceed it */
@@ -62,11 +65,13 @@ vbi_status vbi_model_create(const vbi_bridge_params *p, int min_modes, double f_
         m->modes = NULL;
         need = 2 * c < n ? 2 * c : n;
     }
-    const int i = p->damping_modes[0] - 1, j = p->damping_modes[1] - 1;
-    st = vbi_bridge_set_damping(m->bridge, m->modes->omega[i], m->modes->omega[j],
-                                p->damping_ratio[0], p->damping_ratio[1], err);
-    if (st)
-        goto fail;
+    if (damped) {
+        const int i = p->damping_modes[0] - 1, j = p->damping_modes[1] - 1;
+        st = vbi_bridge_set_damping(m->bridge, m->modes->omega[i], m->modes->omega[j],
+                                    p->damping_ratio[0], p->damping_ratio[1], err);
+        if (st)
+            goto fail;
+    }
     m->f_cut_hz = f_cut_hz;
     m->min_modes = min_modes;
     *out = m;
