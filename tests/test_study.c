@@ -28,6 +28,7 @@
 
 #include "files.h"
 #include "harness.h"
+#include "common/alloc.h"
 #include "vbi/joblog.h"
 #include "vbi/resonance.h"
 #include "vbi/config.h"
@@ -404,14 +405,21 @@ static vbi_status no_road_make(const vbi_case_source *src, const vbi_job *job, v
     return inner->make(inner, job, c, err);
 }
 
+/* The seed case's document and case source (for scans). */
+static void seed_source(vbi_doc **doc, vbi_case *base, vbi_case_source *src)
+{
+    vbi_error err;
+    CHECK_INT(vbi_doc_load("configs/seed.json", doc, &err), VBI_OK);
+    CHECK_INT(vbi_doc_case_source(*doc, base, src, &err), VBI_OK);
+}
+
 static void test_scan_setup_errors(void)
 {
     vbi_error err;
     vbi_doc *doc;
-    CHECK_INT(vbi_doc_load("configs/seed.json", &doc, &err), VBI_OK);
     vbi_case base;
     vbi_case_source src;
-    CHECK_INT(vbi_doc_case_source(doc, &base, &src, &err), VBI_OK);
+    seed_source(&doc, &base, &src);
     const double speeds[2] = {20, 25};
     for (int bad_model = 0; bad_model < 2; bad_model++)
         for (int bad_road = 0; bad_road < 2; bad_road++) {
@@ -439,6 +447,45 @@ static void test_scan_setup_errors(void)
             CHECK(strstr(msg[0], bad_model ? "modes asked for" : "no road for realization 0") !=
                   NULL);
         }
+    vbi_case_free(&base);
+    vbi_doc_destroy(doc);
+}
+
+/* Every allocation of a scan failing in turn (STYLE: a sweep per
+ * constructor): VBI_ENOMEM, no result, nothing leaked (valgrind or ASan
+ * runs of this test see to the last). One thread: the injection is per
+ * thread (src/common/alloc.c), and on one thread the set-up's sections and
+ * the cases all run on the caller's. */
+static void test_scan_alloc_failure(void)
+{
+    vbi_error err;
+    vbi_doc *doc;
+    vbi_case base;
+    vbi_case_source src;
+    seed_source(&doc, &base, &src);
+    const double speeds[1] = {30};
+    const vbi_study_run_opts opts = {1, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+    vbi_scan_result r;
+    vbi_alloc_fail_after(-1); /* count from here */
+    CHECK_INT(vbi_scan_run(&src, speeds, 1, 1, NULL, 0, NULL, &opts, &r, &err), VBI_OK);
+    const long made = vbi_alloc_fail_after(-1);
+    vbi_scan_result_free(&r);
+    CHECK(made > 10);
+    long bad = 0;
+    for (long k = 0; k < made; k++) {
+        vbi_alloc_fail_after(k);
+        vbi_error_clear(&err);
+        const vbi_status st = vbi_scan_run(&src, speeds, 1, 1, NULL, 0, NULL, &opts, &r, &err);
+        vbi_alloc_fail_after(-1);
+        if (st != VBI_ENOMEM || r.stats != NULL) {
+            if (bad++ < 5)
+                fprintf(stderr, "scan, allocation %ld of %ld failing: status %d (%s)\n", k, made,
+                        (int)st, err.msg);
+            if (st == VBI_OK)
+                vbi_scan_result_free(&r);
+        }
+    }
+    CHECK_INT(bad, 0);
     vbi_case_free(&base);
     vbi_doc_destroy(doc);
 }
@@ -1607,6 +1654,7 @@ int main(void)
     write_configs();
     RUN(test_scan_threads);
     RUN(test_scan_setup_errors);
+    RUN(test_scan_alloc_failure);
     RUN(test_study_threads);
     RUN(test_sobol_threads);
     RUN(test_scan_content);

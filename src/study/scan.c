@@ -323,7 +323,11 @@ vbi_status vbi_scan_run(const vbi_case_source *src, const double *speeds, int ns
      * for. Each is computed exactly as on one thread (the same calls, the
      * same bits); the road planner and ARPACK hold their own locks
      * (road_planner_lock, arpack_mutex). The error reported is the one the
-     * serial order meets first: the model's, else the first road's. */
+     * serial order meets first: the model's, else the first road's.
+     * Allocation-failure injection (src/common/alloc.c) is per thread, so
+     * it covers one thread only: with two, the section run by the worker
+     * thread (the model's or the roads') escapes it;
+     * the sweep (tests/test_study.c test_scan_alloc_failure) runs on one. */
     double fc = 0;
     vbi_status st_model = VBI_OK, st_road = VBI_OK;
     vbi_error err_model, err_road;
