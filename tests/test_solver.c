@@ -1150,6 +1150,53 @@ static void same_on_plain_path(const char *json, const char *const *sets)
     " \"analysis\": { \"dt\": 0.001, \"solver\": \"%s\", \"free_vibration\": 0.3 }," \
     " \"output\": { \"points\": [9.1], \"histories\": true } }"
 
+/* The same light lorry without tyre dashpots (tyre_c = 0: the modal path
+ * takes its wheels as a pair, contact.h2) jumping a 0.1 m bump ON the
+ * bridge at 8.3 m: both wheels leave the road and land again while both
+ * are on the bridge, so the pair's active-set changes (update_active_set)
+ * are made with the bridge moving. */
+#define LIFT_OFF_BRIDGE \
+    "{ \"bridge\": { \"spans\": [23.7], \"elements_per_span\": 14, \"EI\": 1.9e10," \
+    " \"mass_per_length\": 3300 }, \"vehicle\": { \"start\": 3.0, \"speed_kmh\": 105," \
+    " \"bodies\": [ { \"name\": \"b\", \"mass\": 5300, \"pitch_inertia\": 5.7e4, \"x\": 2.2 } ]," \
+    " \"axles\": [ { \"x\": 0, \"mass\": 1150, \"tyre_k\": 3.3e6, \"tyre_c\": 0," \
+    " \"suspension\": { \"body\": \"b\", \"k\": 1.6e6, \"c\": 2.4e4 } }," \
+    " { \"x\": 4.4, \"mass\": 1270, \"tyre_k\": 3.2e6, \"tyre_c\": 0," \
+    " \"suspension\": { \"body\": \"b\", \"k\": 1.9e6, \"c\": 2.9e4 } } ] }," \
+    " \"road\": { \"features\": [ { \"type\": \"bump\", \"x\": 8.3, \"length\": 0.3," \
+    " \"height\": 0.1 } ] }," \
+    " \"analysis\": { \"dt\": 0.001, \"solver\": \"%s\", \"free_vibration\": 0.3 }," \
+    " \"output\": { \"points\": [9.1], \"histories\": true } }"
+
+/* History column `name` of r, or -1. */
+static int history_col(const vbi_history *h, const char *name)
+{
+    for (int j = 0; j < h->n_cols; j++)
+        if (!strcmp(h->names[j], name))
+            return j;
+    return -1;
+}
+
+/* Steps with axle `axle` (behind the front axle by `behind` m, +x) off the
+ * road (contact force 0) while it is on the bridge (0, L). */
+static long lifted_on_bridge(const vbi_results *r, int axle, double behind, double L)
+{
+    char name[64];
+    snprintf(name, sizeof name, "contact_force_N_axle%d", axle);
+    const vbi_history *h = &r->history;
+    const int jx = history_col(h, "front_axle_x_m_v0"), jf = history_col(h, name);
+    CHECK(jx >= 0 && jf >= 0);
+    if (jx < 0 || jf < 0)
+        return 0;
+    long n = 0;
+    for (long i = 0; i < h->n_rows; i++) {
+        const double *row = h->data + (size_t)i * (size_t)h->n_cols;
+        const double x = row[jx] - behind;
+        n += x > 0 && x < L && row[jf] == 0;
+    }
+    return n;
+}
+
 static void shortcuts_are_bitwise(void)
 {
     const char *solvers[2] = {"fem", "modal"};
@@ -1181,6 +1228,17 @@ static void shortcuts_are_bitwise(void)
         vbi_results rl;
         if (run_ok(lift, &rl)) {
             CHECK(rl.loss_steps[0] > 0 && rl.loss_steps[1] > 0);
+            vbi_results_free(&rl);
+        }
+        /* and on the bridge with the modal path's wheel pair (and proof) */
+        snprintf(lift, sizeof lift, LIFT_OFF_BRIDGE, solvers[k]);
+        same_on_plain_path(lift, none);
+        if (run_ok(lift, &rl)) {
+            const long l0 = lifted_on_bridge(&rl, 0, 0, 23.7), l1 = lifted_on_bridge(&rl, 1, 4.4, 23.7);
+            if (!(l0 > 0 && l1 > 0))
+                fprintf(stderr, "%s: wheels off the road on the bridge %ld, %ld steps\n",
+                        solvers[k], l0, l1);
+            CHECK(l0 > 0 && l1 > 0);
             vbi_results_free(&rl);
         }
         /* meeting traffic: the second vehicle the other way */
