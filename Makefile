@@ -99,7 +99,7 @@ SONAME  := libvbi.so.$(SOMAJOR)
 SO      := $(BUILD)/libvbi.so.$(VERSION)
 SOMAP   := $(BUILD)/libvbi.map
 
-.PHONY: all test validate bench sanitize fuzz fuzz-build install clean check-deps complexity mpi-skipped FORCE
+.PHONY: all test test-noclones validate bench sanitize fuzz fuzz-build install clean check-deps complexity mpi-skipped FORCE
 .SUFFIXES:
 
 all: check-deps $(LIB) $(SO) $(CLI) $(MPI_TARGET)
@@ -232,6 +232,22 @@ test: all $(TEST_BIN) $(EXAMPLE_BIN)
 	VBI_CLI=$(CLI) VBI_BUILD=$(BUILD) VBI_EXTRA_LDFLAGS="$(EXTRA_LDFLAGS)" VBI_PYTHON=$(PYTHON) \
 	  VBI_CC="$(CC)" \
 	  VBI_MPI="$(if $(HAVE_MPICC),$(MPI_CLI))" sh tests/run.sh $(TEST_BIN) tests/test_python.sh
+
+# The default (non-AVX2) clones of the target_clones functions, which this
+# machine's dispatcher never picks: the library built without clones
+# (-DVBI_NO_CLONES) in build-noclones/ (checked to hold no AVX2 clone), the
+# tests whose expected values do not depend on the build run against it, and
+# `vbi run --out` of every configs/*.json, both solvers, compared byte for
+# byte with this build's (scripts/same-outputs).
+NOCLONES_TESTS := test_golden test_sites test_solver test_road
+test-noclones: $(CLI)
+	$(MAKE) BUILD=build-noclones EXTRA_CFLAGS="$(EXTRA_CFLAGS) -DVBI_NO_CLONES" \
+	  build-noclones/vbi $(NOCLONES_TESTS:%=build-noclones/tests/%)
+	@if nm build-noclones/libvbi.a | grep -q '\.avx2$$'; then \
+	  echo "test-noclones: build-noclones/libvbi.a has AVX2 clones"; exit 1; fi
+	VBI_CLI=build-noclones/vbi VBI_BUILD=build-noclones sh tests/run.sh \
+	  $(NOCLONES_TESTS:%=build-noclones/tests/%)
+	sh scripts/same-outputs $(CLI) build-noclones/vbi configs/*.json
 
 validate: all $(VAL_BIN)
 	VBI_CLI=$(CLI) sh validation/run.sh $(VAL_BIN)
