@@ -190,9 +190,11 @@ int main(int argc, char **argv)
     printf("  cross-check, vbi_run's own clock: configuration + setup_s wall min %.3f ms "
            "(median %.3f), setup_s alone min %.3f ms (median %.3f)\n",
            1e3 * rw[0], 1e3 * rwm, 1e3 * rs[0], 1e3 * rsm);
-    printf("  at the session's fast level (both probes; bench.h; least probe %.3f ms): whole "
-           "set-up CPU min %.3f ms (%d of %d processes)\n",
-           1e3 * t_ref, 1e3 * cpu_fast, fast, REPS);
+    printf("  at the session's fast level (both probes; bench.h; least probe %.3f ms): ", 1e3 * t_ref);
+    if (fast > 0)
+        printf("whole set-up CPU min %.3f ms (%d of %d processes)\n", 1e3 * cpu_fast, fast, REPS);
+    else
+        printf("none counted (0 of %d processes)\n", REPS);
     bench_figure("setup_seed_ms", 1e3 * cpu[0], "ms", "<=", 3.0);
     return 0;
 }
