@@ -20,6 +20,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "common/clones.h"
 #include "road/road_internal.h"
 
 /* Four doubles side by side (GCC's and Clang's vector extension): two SSE2
@@ -59,14 +60,8 @@ static double hat_in_window(size_t j, double h)
     return w;
 }
 
-/* Not under Clang: Clang 14 names the dispatcher of an external function
- * "vbi_road_ma_apply.ifunc", and road.c's call to vbi_road_ma_apply is left
- * undefined at link time (the fuzz build); Clang's build keeps the default
- * code, the same bits. -DVBI_NO_CLONES keeps it too (make test-noclones
- * runs that code on an AVX2 machine; SOLVE_CLONES honours the same switch). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(VBI_NO_CLONES)
-__attribute__((target_clones("avx2", "default")))
-#endif
+/* An AVX2 clone beside the default code (common/clones.h) */
+VBI_CLONES
 void vbi_road_ma_apply(const double *z, size_t n, double dx, double length, double *work,
                        double *out)
 {

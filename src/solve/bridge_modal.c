@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "common/alloc.h"
+#include "common/clones.h"
 #include "solve/sim_internal.h"
 
 
@@ -223,7 +224,7 @@ static vbi_status modal_initial_acceleration(vbi_sim *s, vbi_error *err)
  * modes when corrected, or less Phi^T F (pure superposition) when not.
  * Omega^-2 Phi^T F is phiF / bw2, a quotient as when issue 17 began (the
  * product by 1 / bw2 rounds differently). */
-SOLVE_CLONES
+VBI_CLONES
 static void modal_prepare_responses(vbi_sim *s)
 {
     const int k = s->k;
@@ -690,7 +691,7 @@ static inline void add_load_sums(modal_batch *mb, int q, const solve_v4 *f, doub
  * lane sum_j c_j b_j from 0 in increasing j, the moment and shear as
  * sum_j (c1_j b_j + c2_j d_j): dot2_k's sums). Each lane the scalar path's
  * operations in its order, so either clone gives the same bits. */
-SOLVE_CLONES
+VBI_CLONES
 static void modal_lanes(const vbi_sim *s, modal_batch *mb, int loaded)
 {
     const int k = s->k, NL = mb->NL, nl = 4 * NL;
@@ -843,7 +844,7 @@ static void modal_site_responses(vbi_sim *s, int n, const int *ids, vbi_section 
  * so the state and responses are bitwise the composed path's. Four modes a
  * pass (solve_v4: each lane the same operations), the last k mod 4 one by
  * one. */
-SOLVE_CLONES
+VBI_CLONES
 static int modal_free_step(vbi_sim *s)
 {
     const int k = s->k;

@@ -221,13 +221,8 @@ static inline solve_v2 solve_v2_load(const double *p)
 static inline void solve_v2_store(double *p, solve_v2 v) { memcpy(p, &v, sizeof v); }
 
 /* Four doubles side by side: one AVX register in the AVX2 clones of the
- * functions marked SOLVE_CLONES (target_clones, chosen when the program
- * loads, as the road filter's), two SSE2 registers in their default clones.
- * Each lane does the same IEEE products and sums either way, and none is
- * fused (-ffp-contract=off; the AVX2 target enables no FMA), so both clones
- * give the same bits. Not under Clang (the road filter's reason:
- * vbi_road_ma_apply): its build keeps the default code, as does one with
- * -DVBI_NO_CLONES (make test-noclones: the default code on an AVX2 machine). */
+ * functions marked VBI_CLONES (common/clones.h, as the road filter's), two
+ * SSE2 registers in their default clones; both give the same bits. */
 typedef double solve_v4 __attribute__((vector_size(4 * sizeof(double))));
 
 /* Loads and stores through pointers: a 32-byte vector passed by value
@@ -235,12 +230,6 @@ typedef double solve_v4 __attribute__((vector_size(4 * sizeof(double))));
 static inline void solve_v4_get(solve_v4 *v, const double *p) { memcpy(v, p, sizeof *v); }
 
 static inline void solve_v4_put(double *p, const solve_v4 *v) { memcpy(p, v, sizeof *v); }
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(VBI_NO_CLONES)
-#define SOLVE_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define SOLVE_CLONES
-#endif
 
 /* The first coordinate the step must touch: until a wheel reaches the
  * bridge its coordinates (state, loads, free solution, contact columns) are
